@@ -1,0 +1,419 @@
+//! Canonical constructors: every expression is built through these.
+
+use crate::node::{Node, SPLICE_LIMIT};
+use crate::{Context, Error, Id, Rational, Result};
+
+/// Accumulates the parts of a sum before canonicalisation.
+pub(crate) struct SumBuilder {
+    constant: Rational,
+    terms: Vec<(Id, Rational)>,
+    /// Splice sums of any size (used by `expand`, which wants flat results).
+    flat: bool,
+}
+
+/// Accumulates the parts of a product before canonicalisation.
+pub(crate) struct MulBuilder {
+    coeff: Rational,
+    factors: Vec<(Id, i64)>,
+    /// A zero base raised to a negative power was met.
+    zero_division: Option<Id>,
+}
+
+impl SumBuilder {
+    pub(crate) fn new() -> Self {
+        SumBuilder {
+            constant: Rational::zero(),
+            terms: Vec::new(),
+            flat: false,
+        }
+    }
+
+    pub(crate) fn with_constant(constant: Rational) -> Self {
+        SumBuilder {
+            constant,
+            ..Self::new()
+        }
+    }
+
+    pub(crate) fn flat() -> Self {
+        SumBuilder {
+            flat: true,
+            ..Self::new()
+        }
+    }
+}
+
+impl MulBuilder {
+    pub(crate) fn new() -> Self {
+        MulBuilder {
+            coeff: Rational::one(),
+            factors: Vec::new(),
+            zero_division: None,
+        }
+    }
+
+    pub(crate) fn with_coeff(coeff: Rational) -> Self {
+        MulBuilder {
+            coeff,
+            ..Self::new()
+        }
+    }
+}
+
+impl Context {
+    /// A rational number.
+    pub fn num(&mut self, r: Rational) -> Id {
+        if r.is_zero() {
+            return self.zero();
+        }
+        if r.is_one() {
+            return self.one();
+        }
+        self.intern(Node::Num(r))
+    }
+
+    /// An integer.
+    pub fn int(&mut self, n: i64) -> Id {
+        self.num(Rational::from_int(n))
+    }
+
+    /// The exact rational `n / d`; an error for `d = 0`.
+    pub fn rational(&mut self, n: i64, d: i64) -> Result<Id> {
+        match Rational::new(n, d) {
+            Some(r) => Ok(self.num(r)),
+            None => Err(Error::DivisionByZero {
+                expr: n.to_string(),
+            }),
+        }
+    }
+
+    pub(crate) fn push_term(&mut self, b: &mut SumBuilder, id: Id, k: &Rational) {
+        if k.is_zero() {
+            return;
+        }
+        match &self.nodes[id.index()].node {
+            Node::Num(c) => b.constant = b.constant.add(&c.mul(k)),
+            Node::Add { constant, terms } if b.flat || terms.len() <= SPLICE_LIMIT => {
+                b.constant = b.constant.add(&constant.mul(k));
+                for (t, tk) in terms.iter() {
+                    b.terms.push((*t, tk.mul(k)));
+                }
+            }
+            Node::Mul { coeff, factors } if !coeff.is_one() => {
+                let c = coeff.mul(k);
+                let factors = factors.clone();
+                let mono = self.monomial(factors);
+                b.terms.push((mono, c));
+            }
+            _ => b.terms.push((id, k.clone())),
+        }
+    }
+
+    /// The coefficient-one product of canonical factors.
+    fn monomial(&mut self, factors: Box<[(Id, i32)]>) -> Id {
+        if factors.len() == 1 && factors[0].1 == 1 {
+            return factors[0].0;
+        }
+        self.intern(Node::Mul {
+            coeff: Rational::one(),
+            factors,
+        })
+    }
+
+    pub(crate) fn finish_sum(&mut self, mut b: SumBuilder) -> Id {
+        b.terms.sort_by(|x, y| self.term_cmp(x.0, y.0));
+        let mut terms: Vec<(Id, Rational)> = Vec::with_capacity(b.terms.len());
+        for (t, k) in b.terms {
+            match terms.last_mut() {
+                Some(last) if last.0 == t => last.1 = last.1.add(&k),
+                _ => terms.push((t, k)),
+            }
+        }
+        terms.retain(|(_, k)| !k.is_zero());
+        if terms.is_empty() {
+            return self.num(b.constant);
+        }
+        if terms.len() == 1 && b.constant.is_zero() {
+            let (t, k) = terms.pop().unwrap_or((self.zero(), Rational::zero()));
+            return self.scale_monomial(t, k);
+        }
+        self.intern(Node::Add {
+            constant: b.constant,
+            terms: terms.into_boxed_slice(),
+        })
+    }
+
+    /// `k * t` for a term `t` of a sum (never a number, never a coefficient-carrying product).
+    fn scale_monomial(&mut self, t: Id, k: Rational) -> Id {
+        if k.is_one() {
+            return t;
+        }
+        let factors: Box<[(Id, i32)]> = match &self.nodes[t.index()].node {
+            Node::Mul { factors, .. } => factors.clone(),
+            _ => Box::new([(t, 1)]),
+        };
+        self.intern(Node::Mul { coeff: k, factors })
+    }
+
+    pub(crate) fn push_factor(&mut self, b: &mut MulBuilder, id: Id, e: i64) {
+        if e == 0 {
+            return;
+        }
+        match &self.nodes[id.index()].node {
+            Node::Num(c) => match c.pow(e) {
+                Some(p) => b.coeff = b.coeff.mul(&p),
+                None => b.zero_division = Some(id),
+            },
+            Node::Mul { coeff, factors } if factors.len() <= SPLICE_LIMIT => {
+                match coeff.pow(e) {
+                    Some(p) => b.coeff = b.coeff.mul(&p),
+                    None => b.zero_division = Some(id),
+                }
+                for (f, fe) in factors.iter() {
+                    b.factors.push((*f, i64::from(*fe).saturating_mul(e)));
+                }
+            }
+            _ => b.factors.push((id, e)),
+        }
+    }
+
+    pub(crate) fn finish_product(&mut self, mut b: MulBuilder) -> Result<Id> {
+        loop {
+            b.factors.sort_by(|x, y| self.canonical_cmp(x.0, y.0));
+            let mut merged: Vec<(Id, i64)> = Vec::with_capacity(b.factors.len());
+            for (f, e) in b.factors.drain(..) {
+                match merged.last_mut() {
+                    Some(last) if last.0 == f => last.1 = last.1.saturating_add(e),
+                    _ => merged.push((f, e)),
+                }
+            }
+            merged.retain(|(_, e)| *e != 0);
+            // sqrt(y)^e with |e| >= 2: pull out y^(e/2).
+            let mut pulled = Vec::new();
+            for (f, e) in merged.iter_mut() {
+                if let Node::Sqrt(y) = self.nodes[f.index()].node
+                    && e.abs() >= 2
+                {
+                    let q = *e / 2;
+                    *e -= 2 * q;
+                    pulled.push((y, q));
+                }
+            }
+            merged.retain(|(_, e)| *e != 0);
+            b.factors = merged;
+            if pulled.is_empty() {
+                break;
+            }
+            for (y, q) in pulled {
+                self.push_factor(&mut b, y, q);
+            }
+        }
+        if let Some(z) = b.zero_division {
+            return Err(Error::DivisionByZero {
+                expr: self.to_text(z),
+            });
+        }
+        if b.coeff.is_zero() {
+            return Ok(self.zero());
+        }
+        if b.factors.is_empty() {
+            return Ok(self.num(b.coeff));
+        }
+        let mut factors: Vec<(Id, i32)> = Vec::with_capacity(b.factors.len());
+        for (f, e) in b.factors {
+            match i32::try_from(e) {
+                Ok(e) => factors.push((f, e)),
+                Err(_) => {
+                    return Err(Error::ExponentOverflow {
+                        expr: self.to_text(f),
+                    });
+                }
+            }
+        }
+        if b.coeff.is_one() && factors.len() == 1 && factors[0].1 == 1 {
+            return Ok(factors[0].0);
+        }
+        Ok(self.intern(Node::Mul {
+            coeff: b.coeff,
+            factors: factors.into_boxed_slice(),
+        }))
+    }
+
+    /// `a + b`.
+    pub fn add(&mut self, a: Id, b: Id) -> Id {
+        self.sum([a, b])
+    }
+
+    /// `a - b`.
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        self.linear_combination(
+            &Rational::zero(),
+            &[(a, Rational::one()), (b, Rational::from_int(-1))],
+        )
+    }
+
+    /// `-a`.
+    pub fn neg(&mut self, a: Id) -> Id {
+        self.scale(a, &Rational::from_int(-1))
+    }
+
+    /// `k * a` for a rational `k`.
+    pub fn scale(&mut self, a: Id, k: &Rational) -> Id {
+        self.linear_combination(&Rational::zero(), &[(a, k.clone())])
+    }
+
+    /// The sum of any number of expressions.
+    pub fn sum(&mut self, items: impl IntoIterator<Item = Id>) -> Id {
+        let mut b = SumBuilder::new();
+        let one = Rational::one();
+        for id in items {
+            self.push_term(&mut b, id, &one);
+        }
+        self.finish_sum(b)
+    }
+
+    /// `constant + sum(k_i * x_i)`.
+    pub fn linear_combination(&mut self, constant: &Rational, items: &[(Id, Rational)]) -> Id {
+        let mut b = SumBuilder::new();
+        b.constant = constant.clone();
+        for (id, k) in items {
+            self.push_term(&mut b, *id, k);
+        }
+        self.finish_sum(b)
+    }
+
+    /// A sum whose operand sums are always spliced, whatever their size.
+    pub(crate) fn sum_flat(&mut self, items: &[(Id, Rational)]) -> Id {
+        let mut b = SumBuilder::flat();
+        for (id, k) in items {
+            self.push_term(&mut b, *id, k);
+        }
+        self.finish_sum(b)
+    }
+
+    /// `a * b`.
+    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+        self.product([a, b])
+    }
+
+    /// The product of any number of expressions.
+    pub fn product(&mut self, items: impl IntoIterator<Item = Id>) -> Id {
+        let items: Vec<Id> = items.into_iter().collect();
+        let mut b = MulBuilder::new();
+        for &id in &items {
+            self.push_factor(&mut b, id, 1);
+        }
+        // Only positive powers were pushed, so no zero division can occur. The one failure
+        // left is an exponent beyond i32 (a base multiplied by itself 2^31 times); then the
+        // operands are kept as an unflattened product, which still has the right value.
+        match self.finish_product(b) {
+            Ok(id) => id,
+            Err(_) => {
+                let mut factors: Vec<(Id, i32)> = items.into_iter().map(|i| (i, 1)).collect();
+                factors.sort_by(|x, y| self.canonical_cmp(x.0, y.0));
+                self.intern(Node::Mul {
+                    coeff: Rational::one(),
+                    factors: factors.into_boxed_slice(),
+                })
+            }
+        }
+    }
+
+    /// `a ^ e` for an integer `e`; an error for a negative power of zero.
+    pub fn pow(&mut self, a: Id, e: i32) -> Result<Id> {
+        let mut b = MulBuilder::new();
+        self.push_factor(&mut b, a, i64::from(e));
+        self.finish_product(b)
+    }
+
+    /// `prod(x_i ^ e_i)`; an error for a negative power of zero.
+    pub fn power_product(&mut self, items: &[(Id, i64)]) -> Result<Id> {
+        let mut b = MulBuilder::new();
+        for (id, e) in items {
+            self.push_factor(&mut b, *id, *e);
+        }
+        self.finish_product(b)
+    }
+
+    /// `1 / a`; an error when `a` is identically zero.
+    pub fn recip(&mut self, a: Id) -> Result<Id> {
+        self.pow(a, -1)
+    }
+
+    /// `a / b`; an error when `b` is identically zero.
+    pub fn div(&mut self, a: Id, b: Id) -> Result<Id> {
+        if self.is_zero(b) {
+            return Err(Error::DivisionByZero {
+                expr: self.to_text(b),
+            });
+        }
+        self.power_product(&[(a, 1), (b, -1)])
+    }
+
+    /// True when the expression has a leading minus sign in canonical form.
+    pub fn is_negative_form(&self, a: Id) -> bool {
+        match &self.nodes[a.index()].node {
+            Node::Num(r) => r.is_negative(),
+            Node::Mul { coeff, .. } => coeff.is_negative(),
+            // The sign of what prints first: the constant, else the first term.
+            Node::Add { constant, terms } if constant.is_zero() => {
+                terms.first().is_some_and(|t| t.1.is_negative())
+            }
+            Node::Add { constant, .. } => constant.is_negative(),
+            _ => false,
+        }
+    }
+
+    /// `sin(a)`, with `sin(0) = 0` and `sin(-x) = -sin(x)`.
+    pub fn sin(&mut self, a: Id) -> Id {
+        if self.is_zero(a) {
+            return self.zero();
+        }
+        if self.is_negative_form(a) {
+            let m = self.neg(a);
+            let s = self.sin(m);
+            return self.neg(s);
+        }
+        self.intern(Node::Sin(a))
+    }
+
+    /// `cos(a)`, with `cos(0) = 1` and `cos(-x) = cos(x)`.
+    pub fn cos(&mut self, a: Id) -> Id {
+        if self.is_zero(a) {
+            return self.one();
+        }
+        if self.is_negative_form(a) {
+            let m = self.neg(a);
+            return self.cos(m);
+        }
+        self.intern(Node::Cos(a))
+    }
+
+    /// `tan(a)`, with `tan(0) = 0` and `tan(-x) = -tan(x)`.
+    pub fn tan(&mut self, a: Id) -> Id {
+        if self.is_zero(a) {
+            return self.zero();
+        }
+        if self.is_negative_form(a) {
+            let m = self.neg(a);
+            let t = self.tan(m);
+            return self.neg(t);
+        }
+        self.intern(Node::Tan(a))
+    }
+
+    /// `sqrt(a)`: exact for squares of rationals, an error for negative numbers.
+    pub fn sqrt(&mut self, a: Id) -> Result<Id> {
+        if let Node::Num(r) = &self.nodes[a.index()].node {
+            if r.is_negative() {
+                return Err(Error::NegativeSqrt {
+                    expr: r.to_string(),
+                });
+            }
+            if let Some(s) = r.sqrt_exact() {
+                return Ok(self.num(s));
+            }
+        }
+        Ok(self.intern(Node::Sqrt(a)))
+    }
+}

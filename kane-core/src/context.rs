@@ -1,0 +1,431 @@
+//! The expression arena: hash-consing, symbols and canonical order.
+
+use crate::hash::{BuildPassThrough, StructHasher, salted};
+use crate::node::Node;
+use crate::symbol::{Role, Symbol, SymbolInfo};
+use crate::{Error, Rational, Result};
+use rustc_hash::FxHashMap;
+use std::cmp::Ordering;
+use std::collections::HashMap;
+
+/// Handle of an interned expression. Equal expressions (in canonical form) share one id.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+pub struct Id(pub(crate) u32);
+
+impl Id {
+    /// Position of the node in the arena. Children always have smaller indices.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Longest order key kept per node (bytes).
+const KEY_LEN: usize = 24;
+
+pub(crate) struct NodeData {
+    pub(crate) node: Node,
+    /// Structural hash: a function of the expression alone, not of ids or build order.
+    pub(crate) hash: u128,
+    /// Readable order key (a prefix of a printed signature), compared before the hash.
+    pub(crate) key: Box<str>,
+    /// Polynomial-like degree (sum of positive exponents), for the order of sum terms.
+    pub(crate) degree: u32,
+}
+
+/// The arena that owns every expression and symbol.
+///
+/// Expressions are immutable and interned: building the same canonical expression twice
+/// returns the same [`Id`]. All operations (substitution, derivatives, expansion,
+/// truncation, printing) walk the DAG iteratively in id order, so depth never costs
+/// stack, and memoise per node, so shared subexpressions are visited once.
+pub struct Context {
+    pub(crate) nodes: Vec<NodeData>,
+    table: HashMap<u128, Id, BuildPassThrough>,
+    symbols: Vec<SymbolInfo>,
+    sym_nodes: Vec<Id>,
+    by_name: FxHashMap<String, Symbol>,
+    derivative: FxHashMap<Symbol, Symbol>,
+    zero: Id,
+    one: Id,
+}
+
+impl Default for Context {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Context {
+    /// An empty context.
+    pub fn new() -> Self {
+        let mut ctx = Context {
+            nodes: Vec::new(),
+            table: HashMap::default(),
+            symbols: Vec::new(),
+            sym_nodes: Vec::new(),
+            by_name: FxHashMap::default(),
+            derivative: FxHashMap::default(),
+            zero: Id(0),
+            one: Id(0),
+        };
+        ctx.zero = ctx.intern(Node::Num(Rational::zero()));
+        ctx.one = ctx.intern(Node::Num(Rational::one()));
+        ctx
+    }
+
+    /// Number of interned nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True when only the two built-in numbers exist.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.len() <= 2
+    }
+
+    /// The node behind an id.
+    ///
+    /// Ids are only made by a context; an id from another context may point anywhere
+    /// (or past the end, which [`Context::check`] reports).
+    pub fn node(&self, id: Id) -> &Node {
+        &self.nodes[id.index()].node
+    }
+
+    /// Error unless `id` belongs to this arena.
+    pub fn check(&self, id: Id) -> Result<()> {
+        if id.index() < self.nodes.len() {
+            Ok(())
+        } else {
+            Err(Error::ForeignHandle {
+                what: format!("expression id {}", id.0),
+            })
+        }
+    }
+
+    /// The number zero.
+    pub fn zero(&self) -> Id {
+        self.zero
+    }
+
+    /// The number one.
+    pub fn one(&self) -> Id {
+        self.one
+    }
+
+    pub(crate) fn intern(&mut self, node: Node) -> Id {
+        let hash = self.structural_hash(&node);
+        let mut salt = 0u64;
+        loop {
+            let slot = salted(hash, salt);
+            match self.table.get(&slot) {
+                None => {
+                    let id = Id(self.nodes.len() as u32);
+                    let key = self.make_key(&node);
+                    let degree = self.degree_of(&node);
+                    self.nodes.push(NodeData {
+                        node,
+                        hash,
+                        key,
+                        degree,
+                    });
+                    self.table.insert(slot, id);
+                    return id;
+                }
+                Some(&id) if self.nodes[id.index()].node == node => return id,
+                Some(_) => salt += 1,
+            }
+        }
+    }
+
+    fn structural_hash(&self, node: &Node) -> u128 {
+        let mut h = StructHasher::new(node.tag());
+        match node {
+            Node::Num(r) => {
+                let (n, d) = r.hash_words();
+                h.bytes(&n);
+                h.bytes(&d);
+            }
+            Node::Sym(s) => h.bytes(self.symbols[s.index()].name.as_bytes()),
+            Node::Add { constant, terms } => {
+                let (n, d) = constant.hash_words();
+                h.bytes(&n);
+                h.bytes(&d);
+                for (t, k) in terms.iter() {
+                    h.word128(self.nodes[t.index()].hash);
+                    let (n, d) = k.hash_words();
+                    h.bytes(&n);
+                    h.bytes(&d);
+                }
+            }
+            Node::Mul { coeff, factors } => {
+                let (n, d) = coeff.hash_words();
+                h.bytes(&n);
+                h.bytes(&d);
+                for (b, e) in factors.iter() {
+                    h.word128(self.nodes[b.index()].hash);
+                    h.word(*e as i64 as u64);
+                }
+            }
+            Node::Sin(a) | Node::Cos(a) | Node::Tan(a) | Node::Sqrt(a) => {
+                h.word128(self.nodes[a.index()].hash)
+            }
+        }
+        h.finish128()
+    }
+
+    fn degree_of(&self, node: &Node) -> u32 {
+        match node {
+            Node::Num(_) => 0,
+            Node::Mul { factors, .. } => {
+                factors
+                    .iter()
+                    .filter(|f| f.1 > 0)
+                    .fold(0u32, |acc, (b, e)| {
+                        acc.saturating_add(
+                            self.nodes[b.index()]
+                                .degree
+                                .max(1)
+                                .saturating_mul(*e as u32),
+                        )
+                    })
+            }
+            _ => 1,
+        }
+    }
+
+    fn make_key(&self, node: &Node) -> Box<str> {
+        let mut s = String::with_capacity(KEY_LEN + 8);
+        let push = |s: &mut String, part: &str| {
+            for c in part.chars() {
+                if s.len() + c.len_utf8() > KEY_LEN {
+                    return false;
+                }
+                s.push(c);
+            }
+            true
+        };
+        match node {
+            Node::Num(r) => {
+                push(&mut s, "#");
+                push(&mut s, &r.to_string());
+            }
+            Node::Sym(sym) => {
+                push(&mut s, &self.symbols[sym.index()].name);
+            }
+            Node::Add { terms, .. } => {
+                // Sums sort after symbols and functions among the factors of a product.
+                push(&mut s, "~(");
+                for (i, (t, _)) in terms.iter().enumerate() {
+                    if (i > 0 && !push(&mut s, "+")) || !push(&mut s, &self.nodes[t.index()].key) {
+                        break;
+                    }
+                }
+            }
+            Node::Mul { factors, .. } => {
+                for (i, (b, e)) in factors.iter().enumerate() {
+                    if (i > 0 && !push(&mut s, "*")) || !push(&mut s, &self.nodes[b.index()].key) {
+                        break;
+                    }
+                    if *e != 1 && !push(&mut s, &format!("^{e}")) {
+                        break;
+                    }
+                }
+            }
+            Node::Sin(a) | Node::Cos(a) | Node::Tan(a) | Node::Sqrt(a) => {
+                let f = match node {
+                    Node::Sin(_) => "sin(",
+                    Node::Cos(_) => "cos(",
+                    Node::Tan(_) => "tan(",
+                    _ => "sqrt(",
+                };
+                push(&mut s, f);
+                push(&mut s, &self.nodes[a.index()].key);
+            }
+        }
+        s.into_boxed_str()
+    }
+
+    /// The canonical order of two expressions (factors of a product, and the tie-break of
+    /// sum terms): by readable key, then structural hash.
+    /// It depends only on the expressions, never on ids or on the order they were built.
+    pub fn canonical_cmp(&self, a: Id, b: Id) -> Ordering {
+        if a == b {
+            return Ordering::Equal;
+        }
+        let (na, nb) = (&self.nodes[a.index()], &self.nodes[b.index()]);
+        na.key
+            .cmp(&nb.key)
+            .then(na.hash.cmp(&nb.hash))
+            .then(a.cmp(&b))
+    }
+
+    /// The order of the terms of a sum: lower degree first (constants, then linear
+    /// terms, ...), then as [`Context::canonical_cmp`]. Like that order, it depends only
+    /// on the expressions.
+    pub fn term_cmp(&self, a: Id, b: Id) -> Ordering {
+        if a == b {
+            return Ordering::Equal;
+        }
+        let (da, db) = (self.nodes[a.index()].degree, self.nodes[b.index()].degree);
+        da.cmp(&db).then_with(|| self.canonical_cmp(a, b))
+    }
+
+    /// Declare (or look up) a symbol. Declaring an existing name with the same role
+    /// returns the same symbol; with another role it is an error.
+    pub fn symbol(&mut self, name: &str, role: Role) -> Result<Symbol> {
+        if let Some(&s) = self.by_name.get(name) {
+            if self.symbols[s.index()].role == role {
+                return Ok(s);
+            }
+            return Err(Error::SymbolRoleConflict { name: name.into() });
+        }
+        let s = Symbol(self.symbols.len() as u32);
+        self.symbols.push(SymbolInfo {
+            name: name.to_string(),
+            role,
+        });
+        self.by_name.insert(name.to_string(), s);
+        let id = self.intern(Node::Sym(s));
+        self.sym_nodes.push(id);
+        Ok(s)
+    }
+
+    /// Declare a parameter and return its expression.
+    pub fn parameter(&mut self, name: &str) -> Result<Id> {
+        let s = self.symbol(name, Role::Parameter)?;
+        Ok(self.sym(s))
+    }
+
+    /// Look up a declared symbol by name.
+    pub fn lookup(&self, name: &str) -> Result<Symbol> {
+        self.by_name
+            .get(name)
+            .copied()
+            .ok_or_else(|| Error::UnknownSymbol { name: name.into() })
+    }
+
+    /// The expression of a symbol.
+    pub fn sym(&self, s: Symbol) -> Id {
+        self.sym_nodes[s.index()]
+    }
+
+    /// Error unless `s` belongs to this context.
+    pub fn check_symbol(&self, s: Symbol) -> Result<()> {
+        if s.index() < self.symbols.len() {
+            Ok(())
+        } else {
+            Err(Error::ForeignHandle {
+                what: format!("symbol handle {}", s.0),
+            })
+        }
+    }
+
+    /// Name and role of a symbol.
+    pub fn symbol_info(&self, s: Symbol) -> &SymbolInfo {
+        &self.symbols[s.index()]
+    }
+
+    /// Name of a symbol.
+    pub fn name(&self, s: Symbol) -> &str {
+        &self.symbols[s.index()].name
+    }
+
+    /// All symbols in declaration order.
+    pub fn symbols(&self) -> impl Iterator<Item = Symbol> + '_ {
+        (0..self.symbols.len() as u32).map(Symbol)
+    }
+
+    /// The symbol for the time derivative of `s` (named `s'`), created on first use.
+    /// Time-invariant symbols have none: their derivative is zero.
+    pub fn derivative_symbol(&mut self, s: Symbol) -> Option<Symbol> {
+        let role = self.symbols[s.index()].role;
+        if !role.is_time_varying() || role == Role::Time {
+            return None;
+        }
+        if let Some(&d) = self.derivative.get(&s) {
+            return Some(d);
+        }
+        let name = format!("{}'", self.symbols[s.index()].name);
+        let d = Symbol(self.symbols.len() as u32);
+        self.symbols.push(SymbolInfo {
+            name: name.clone(),
+            role: Role::Derivative { of: s },
+        });
+        self.by_name.insert(name, d);
+        let id = self.intern(Node::Sym(d));
+        self.sym_nodes.push(id);
+        self.derivative.insert(s, d);
+        Some(d)
+    }
+
+    /// Every node reachable from `roots`, children before parents (ascending id).
+    pub fn topo_order(&self, roots: &[Id]) -> Vec<Id> {
+        self.topo_order_until(roots, |_| false)
+    }
+
+    /// Like [`Context::topo_order`], but does not descend below nodes where `stop` holds
+    /// (they are still listed).
+    pub(crate) fn topo_order_until(&self, roots: &[Id], stop: impl Fn(Id) -> bool) -> Vec<Id> {
+        let mut seen = rustc_hash::FxHashSet::default();
+        let mut stack: Vec<Id> = Vec::new();
+        let mut out = Vec::new();
+        for &r in roots {
+            if seen.insert(r) {
+                stack.push(r);
+            }
+        }
+        while let Some(id) = stack.pop() {
+            out.push(id);
+            if stop(id) {
+                continue;
+            }
+            for c in self.nodes[id.index()].node.children() {
+                if seen.insert(c) {
+                    stack.push(c);
+                }
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// Number of distinct nodes reachable from `roots` (the DAG size).
+    pub fn dag_size(&self, roots: &[Id]) -> usize {
+        self.topo_order(roots).len()
+    }
+
+    /// The symbols an expression depends on, sorted by name.
+    pub fn free_symbols(&self, roots: &[Id]) -> Vec<Symbol> {
+        let mut out: Vec<Symbol> = self
+            .topo_order(roots)
+            .into_iter()
+            .filter_map(|id| match self.nodes[id.index()].node {
+                Node::Sym(s) => Some(s),
+                _ => None,
+            })
+            .collect();
+        out.sort_by(|a, b| self.name(*a).cmp(self.name(*b)));
+        out
+    }
+
+    /// True when `expr` mentions any of `syms`.
+    pub fn depends_on(&self, expr: Id, syms: &[Symbol]) -> bool {
+        let targets: Vec<Id> = syms.iter().map(|s| self.sym(*s)).collect();
+        self.topo_order(&[expr])
+            .into_iter()
+            .any(|id| targets.contains(&id))
+    }
+
+    /// The numeric value of a node that is a number.
+    pub fn as_number(&self, id: Id) -> Option<&Rational> {
+        match &self.nodes[id.index()].node {
+            Node::Num(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// True when the expression is the number zero.
+    pub fn is_zero(&self, id: Id) -> bool {
+        id == self.zero
+    }
+}

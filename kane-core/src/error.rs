@@ -1,0 +1,131 @@
+//! Typed errors of the symbolic engine.
+
+use std::fmt;
+
+/// What can go wrong in a symbolic operation. Messages print the offending expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Error {
+    /// Division by an expression that is identically zero.
+    DivisionByZero {
+        /// The expression that was divided (or inverted).
+        expr: String,
+    },
+    /// A linear system whose matrix is singular.
+    SingularSystem {
+        /// The unknowns whose column had no usable pivot.
+        unknowns: Vec<String>,
+        /// The rank found.
+        rank: usize,
+    },
+    /// A linear system given with inconsistent sizes.
+    ShapeMismatch {
+        /// What was expected.
+        expected: String,
+        /// What was given.
+        found: String,
+    },
+    /// A symbol name that is not declared in the context.
+    UnknownSymbol {
+        /// The name.
+        name: String,
+    },
+    /// A symbol declared twice with different roles.
+    SymbolRoleConflict {
+        /// The name.
+        name: String,
+    },
+    /// A symbol that has no value in an evaluation.
+    UnboundSymbol {
+        /// The name.
+        name: String,
+    },
+    /// An expression that is not a polynomial in the requested symbols.
+    NotPolynomial {
+        /// The offending subexpression.
+        expr: String,
+        /// The symbol it is not polynomial in.
+        symbol: String,
+    },
+    /// An expression that is not linear (affine) in the requested symbols.
+    NotLinear {
+        /// The offending term.
+        term: String,
+        /// The symbols it should be linear in.
+        symbols: Vec<String>,
+    },
+    /// A series expansion about a point where the function is not analytic, e.g.
+    /// `1/x` or `sqrt(x)` expanded about `x = 0`.
+    NotAnalytic {
+        /// The offending subexpression.
+        expr: String,
+    },
+    /// The square root of a negative number.
+    NegativeSqrt {
+        /// The number.
+        expr: String,
+    },
+    /// An integer exponent that does not fit in `i32`.
+    ExponentOverflow {
+        /// The expression raised to it.
+        expr: String,
+    },
+    /// A symbol handle or id that belongs to another context.
+    ForeignHandle {
+        /// Description of the handle.
+        what: String,
+    },
+    /// A truncation group with no symbols or the same symbol in two groups.
+    BadTruncation {
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::DivisionByZero { expr } => {
+                write!(
+                    f,
+                    "division by an expression that is identically zero: {expr}"
+                )
+            }
+            Error::SingularSystem { unknowns, rank } => write!(
+                f,
+                "singular linear system (rank {rank}): no pivot for {}",
+                unknowns.join(", ")
+            ),
+            Error::ShapeMismatch { expected, found } => {
+                write!(f, "shape mismatch: expected {expected}, found {found}")
+            }
+            Error::UnknownSymbol { name } => write!(f, "unknown symbol `{name}`"),
+            Error::SymbolRoleConflict { name } => {
+                write!(f, "symbol `{name}` is already declared with another role")
+            }
+            Error::UnboundSymbol { name } => write!(f, "no value given for symbol `{name}`"),
+            Error::NotPolynomial { expr, symbol } => {
+                write!(f, "expression is not polynomial in `{symbol}`: {expr}")
+            }
+            Error::NotLinear { term, symbols } => write!(
+                f,
+                "expression is not linear in {}: offending term {term}",
+                symbols.join(", ")
+            ),
+            Error::NotAnalytic { expr } => write!(
+                f,
+                "cannot expand about the operating point: {expr} is not analytic there"
+            ),
+            Error::NegativeSqrt { expr } => write!(f, "square root of a negative number: {expr}"),
+            Error::ExponentOverflow { expr } => {
+                write!(f, "integer exponent overflows i32 in a power of {expr}")
+            }
+            Error::ForeignHandle { what } => write!(f, "{what} does not belong to this context"),
+            Error::BadTruncation { reason } => write!(f, "bad truncation orders: {reason}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Result of the symbolic engine.
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,83 @@
+//! The node kinds of the expression DAG.
+
+use crate::{Id, Rational, Symbol};
+
+/// One interned node. Children are always older (smaller [`Id`]) than their parent.
+///
+/// **Invariant:** nodes are canonical when interned:
+/// - `Add` has at least two parts (terms plus a non-zero constant), every coefficient is
+///   non-zero, no term is a number, a `Mul` term has coefficient one, an `Add` term only
+///   appears when it is too large to splice (more than [`SPLICE_LIMIT`] terms), and terms
+///   are sorted by the context's canonical order without repeats;
+/// - `Mul` has a non-zero coefficient, no number factors, non-zero exponents, a `Mul`
+///   factor only when too large to splice, distinct bases sorted by
+///   `Context::canonical_cmp`, and is never just
+///   `1 * x`; `sqrt(x)^e` keeps `|e| < 2` (even powers are pulled out as powers of `x`);
+/// - `sin`, `cos`, `tan` never take an argument of negative form (odd/even symmetry is
+///   applied), and functions of numbers 0 fold to numbers.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Node {
+    /// An exact rational number.
+    Num(Rational),
+    /// A symbol.
+    Sym(Symbol),
+    /// `constant + sum(coefficient * term)`.
+    Add {
+        /// The numeric part.
+        constant: Rational,
+        /// Terms with their rational coefficients.
+        terms: Box<[(Id, Rational)]>,
+    },
+    /// `coefficient * prod(base ^ exponent)`.
+    Mul {
+        /// The numeric part.
+        coeff: Rational,
+        /// Bases with their integer exponents.
+        factors: Box<[(Id, i32)]>,
+    },
+    /// Sine.
+    Sin(Id),
+    /// Cosine.
+    Cos(Id),
+    /// Tangent.
+    Tan(Id),
+    /// Principal square root.
+    Sqrt(Id),
+}
+
+/// Sums and products with more parts than this are kept whole (not flattened) when they
+/// become an operand of a larger sum or product. This bounds the cost of building long
+/// chains incrementally (a chain of `n` products costs `O(n * SPLICE_LIMIT)`, not
+/// `O(n^2)`); n-ary constructors and `expand` produce flat results for their own parts.
+pub const SPLICE_LIMIT: usize = 32;
+
+impl Node {
+    /// Children of the node, in order.
+    pub fn children(&self) -> impl Iterator<Item = Id> + '_ {
+        let (slice_a, slice_b, one): (&[(Id, Rational)], &[(Id, i32)], Option<Id>) = match self {
+            Node::Num(_) | Node::Sym(_) => (&[], &[], None),
+            Node::Add { terms, .. } => (terms, &[], None),
+            Node::Mul { factors, .. } => (&[], factors, None),
+            Node::Sin(a) | Node::Cos(a) | Node::Tan(a) | Node::Sqrt(a) => (&[], &[], Some(*a)),
+        };
+        slice_a
+            .iter()
+            .map(|t| t.0)
+            .chain(slice_b.iter().map(|f| f.0))
+            .chain(one)
+    }
+
+    /// A small tag per kind, for hashing.
+    pub(crate) fn tag(&self) -> u64 {
+        match self {
+            Node::Num(_) => 1,
+            Node::Sym(_) => 2,
+            Node::Add { .. } => 3,
+            Node::Mul { .. } => 4,
+            Node::Sin(_) => 5,
+            Node::Cos(_) => 6,
+            Node::Tan(_) => 7,
+            Node::Sqrt(_) => 8,
+        }
+    }
+}
