@@ -1,6 +1,8 @@
 //! Canonical constructors: every expression is built through these.
 
-use crate::node::{Node, SPLICE_LIMIT};
+use smallvec::SmallVec;
+use std::rc::Rc;
+use crate::node::{Node, PRODUCT_SPLICE_LIMIT, SUM_SPLICE_LIMIT};
 use crate::{Context, Error, Id, Rational, Result};
 
 /// Accumulates the parts of a sum before canonicalisation.
@@ -93,7 +95,7 @@ impl Context {
         }
         match &self.nodes[id.index()].node {
             Node::Num(c) => b.constant = b.constant.add(&c.mul(k)),
-            Node::Add { constant, terms } if b.flat || terms.len() <= SPLICE_LIMIT => {
+            Node::Add { constant, terms } if b.flat || terms.len() <= SUM_SPLICE_LIMIT => {
                 b.constant = b.constant.add(&constant.mul(k));
                 for (t, tk) in terms.iter() {
                     b.terms.push((*t, tk.mul(k)));
@@ -110,7 +112,7 @@ impl Context {
     }
 
     /// The coefficient-one product of canonical factors.
-    fn monomial(&mut self, factors: Box<[(Id, i32)]>) -> Id {
+    fn monomial(&mut self, factors: Rc<[(Id, i32)]>) -> Id {
         if factors.len() == 1 && factors[0].1 == 1 {
             return factors[0].0;
         }
@@ -122,25 +124,23 @@ impl Context {
 
     pub(crate) fn finish_sum(&mut self, mut b: SumBuilder) -> Id {
         b.terms.sort_by(|x, y| self.term_cmp(x.0, y.0));
-        let mut terms: Vec<(Id, Rational)> = Vec::with_capacity(b.terms.len());
-        for (t, k) in b.terms {
-            match terms.last_mut() {
-                Some(last) if last.0 == t => last.1 = last.1.add(&k),
-                _ => terms.push((t, k)),
+        b.terms.dedup_by(|next, prev| {
+            if next.0 == prev.0 {
+                prev.1 = prev.1.add(&next.1);
+                true
+            } else {
+                false
             }
-        }
-        terms.retain(|(_, k)| !k.is_zero());
-        if terms.is_empty() {
+        });
+        b.terms.retain(|(_, k)| !k.is_zero());
+        if b.terms.is_empty() {
             return self.num(b.constant);
         }
-        if terms.len() == 1 && b.constant.is_zero() {
-            let (t, k) = terms.pop().unwrap_or((self.zero(), Rational::zero()));
+        if b.terms.len() == 1 && b.constant.is_zero() {
+            let (t, k) = b.terms.pop().unwrap_or((self.zero(), Rational::zero()));
             return self.scale_monomial(t, k);
         }
-        self.intern(Node::Add {
-            constant: b.constant,
-            terms: terms.into_boxed_slice(),
-        })
+        self.intern_add(b.constant, &b.terms)
     }
 
     /// `k * t` for a term `t` of a sum (never a number, never a coefficient-carrying product).
@@ -148,9 +148,9 @@ impl Context {
         if k.is_one() {
             return t;
         }
-        let factors: Box<[(Id, i32)]> = match &self.nodes[t.index()].node {
+        let factors: Rc<[(Id, i32)]> = match &self.nodes[t.index()].node {
             Node::Mul { factors, .. } => factors.clone(),
-            _ => Box::new([(t, 1)]),
+            _ => Rc::new([(t, 1)]),
         };
         self.intern(Node::Mul { coeff: k, factors })
     }
@@ -164,7 +164,7 @@ impl Context {
                 Some(p) => b.coeff = b.coeff.mul(&p),
                 None => b.zero_division = Some(id),
             },
-            Node::Mul { coeff, factors } if factors.len() <= SPLICE_LIMIT => {
+            Node::Mul { coeff, factors } if factors.len() <= PRODUCT_SPLICE_LIMIT => {
                 match coeff.pow(e) {
                     Some(p) => b.coeff = b.coeff.mul(&p),
                     None => b.zero_division = Some(id),
@@ -180,17 +180,24 @@ impl Context {
     pub(crate) fn finish_product(&mut self, mut b: MulBuilder) -> Result<Id> {
         loop {
             b.factors.sort_by(|x, y| self.canonical_cmp(x.0, y.0));
-            let mut merged: Vec<(Id, i64)> = Vec::with_capacity(b.factors.len());
-            for (f, e) in b.factors.drain(..) {
-                match merged.last_mut() {
-                    Some(last) if last.0 == f => last.1 = last.1.saturating_add(e),
-                    _ => merged.push((f, e)),
+            b.factors.dedup_by(|next, prev| {
+                if next.0 == prev.0 {
+                    prev.1 = prev.1.saturating_add(next.1);
+                    true
+                } else {
+                    false
                 }
-            }
-            merged.retain(|(_, e)| *e != 0);
+            });
+            b.factors.retain(|(_, e)| *e != 0);
             // sqrt(y)^e with |e| >= 2: pull out y^(e/2).
+            let needs_pull = b.factors.iter().any(|(f, e)| {
+                e.abs() >= 2 && matches!(self.nodes[f.index()].node, Node::Sqrt(_))
+            });
+            if !needs_pull {
+                break;
+            }
             let mut pulled = Vec::new();
-            for (f, e) in merged.iter_mut() {
+            for (f, e) in b.factors.iter_mut() {
                 if let Node::Sqrt(y) = self.nodes[f.index()].node
                     && e.abs() >= 2
                 {
@@ -199,11 +206,7 @@ impl Context {
                     pulled.push((y, q));
                 }
             }
-            merged.retain(|(_, e)| *e != 0);
-            b.factors = merged;
-            if pulled.is_empty() {
-                break;
-            }
+            b.factors.retain(|(_, e)| *e != 0);
             for (y, q) in pulled {
                 self.push_factor(&mut b, y, q);
             }
@@ -219,7 +222,7 @@ impl Context {
         if b.factors.is_empty() {
             return Ok(self.num(b.coeff));
         }
-        let mut factors: Vec<(Id, i32)> = Vec::with_capacity(b.factors.len());
+        let mut factors: SmallVec<[(Id, i32); 8]> = SmallVec::with_capacity(b.factors.len());
         for (f, e) in b.factors {
             match i32::try_from(e) {
                 Ok(e) => factors.push((f, e)),
@@ -233,10 +236,7 @@ impl Context {
         if b.coeff.is_one() && factors.len() == 1 && factors[0].1 == 1 {
             return Ok(factors[0].0);
         }
-        Ok(self.intern(Node::Mul {
-            coeff: b.coeff,
-            factors: factors.into_boxed_slice(),
-        }))
+        Ok(self.intern_mul(b.coeff, &factors))
     }
 
     /// `a + b`.
@@ -259,21 +259,42 @@ impl Context {
 
     /// `k * a` for a rational `k`.
     pub fn scale(&mut self, a: Id, k: &Rational) -> Id {
-        self.linear_combination(&Rational::zero(), &[(a, k.clone())])
+        // A scaled sum is spliced whatever its size, so `-(x + y + ...)` is one flat sum
+        // (the odd/even symmetry of sin, cos and tan relies on negation being exact).
+        if k.is_one() {
+            return a;
+        }
+        self.sum_flat(&[(a, k.clone())])
     }
 
     /// The sum of any number of expressions.
     pub fn sum(&mut self, items: impl IntoIterator<Item = Id>) -> Id {
         let mut b = SumBuilder::new();
         let one = Rational::one();
+        let mut count = 0usize;
+        let mut only = self.zero();
         for id in items {
+            if id == self.zero() {
+                continue;
+            }
+            count += 1;
+            only = id;
             self.push_term(&mut b, id, &one);
+        }
+        if count <= 1 {
+            return only;
         }
         self.finish_sum(b)
     }
 
     /// `constant + sum(k_i * x_i)`.
     pub fn linear_combination(&mut self, constant: &Rational, items: &[(Id, Rational)]) -> Id {
+        if constant.is_zero()
+            && let [(id, k)] = items
+            && k.is_one()
+        {
+            return *id;
+        }
         let mut b = SumBuilder::new();
         b.constant = constant.clone();
         for (id, k) in items {
@@ -299,6 +320,14 @@ impl Context {
     /// The product of any number of expressions.
     pub fn product(&mut self, items: impl IntoIterator<Item = Id>) -> Id {
         let items: Vec<Id> = items.into_iter().collect();
+        match items[..] {
+            [] => return self.one(),
+            [a] => return a,
+            [a, b] if a == self.one() => return b,
+            [a, b] if b == self.one() => return a,
+            [a, b] if a == self.zero() || b == self.zero() => return self.zero(),
+            _ => {}
+        }
         let mut b = MulBuilder::new();
         for &id in &items {
             self.push_factor(&mut b, id, 1);
@@ -313,7 +342,7 @@ impl Context {
                 factors.sort_by(|x, y| self.canonical_cmp(x.0, y.0));
                 self.intern(Node::Mul {
                     coeff: Rational::one(),
-                    factors: factors.into_boxed_slice(),
+                    factors: factors.into(),
                 })
             }
         }

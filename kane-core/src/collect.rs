@@ -25,7 +25,13 @@ impl Context {
         let mut out: Vec<Monomial> = poly
             .terms
             .into_iter()
-            .map(|(m, c)| (m.into_iter().map(u32::from).collect(), c))
+            .map(|(m, c)| {
+                let mut dense = vec![0u32; vars.len()];
+                for (v, e) in m {
+                    dense[usize::from(v)] = u32::from(e);
+                }
+                (dense, c)
+            })
             .collect();
         out.sort_by(|(a, _), (b, _)| {
             let (da, db): (u32, u32) = (a.iter().sum(), b.iter().sum());

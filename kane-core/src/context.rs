@@ -20,14 +20,75 @@ impl Id {
 }
 
 /// Longest order key kept per node (bytes).
-const KEY_LEN: usize = 24;
+const KEY_LEN: usize = 22;
+
+/// A short readable prefix of an expression's printed signature, stored inline.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Key {
+    len: u8,
+    bytes: [u8; KEY_LEN],
+}
+
+impl Key {
+    fn new() -> Self {
+        Key {
+            len: 0,
+            bytes: [0; KEY_LEN],
+        }
+    }
+
+    fn as_bytes(&self) -> &[u8] {
+        &self.bytes[..usize::from(self.len)]
+    }
+
+    /// Append as much of `part` as fits; false once full.
+    fn push(&mut self, part: &[u8]) -> bool {
+        let room = KEY_LEN - usize::from(self.len);
+        let n = part.len().min(room);
+        let at = usize::from(self.len);
+        self.bytes[at..at + n].copy_from_slice(&part[..n]);
+        self.len += n as u8;
+        n == part.len()
+    }
+
+    fn push_int(&mut self, v: i64) -> bool {
+        let mut buf = [0u8; 24];
+        let mut i = buf.len();
+        let mut m = v.unsigned_abs();
+        loop {
+            i -= 1;
+            buf[i] = b'0' + (m % 10) as u8;
+            m /= 10;
+            if m == 0 {
+                break;
+            }
+        }
+        if v < 0 {
+            i -= 1;
+            buf[i] = b'-';
+        }
+        self.push(&buf[i..])
+    }
+}
+
+impl PartialOrd for Key {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Key {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.as_bytes().cmp(other.as_bytes())
+    }
+}
 
 pub(crate) struct NodeData {
     pub(crate) node: Node,
     /// Structural hash: a function of the expression alone, not of ids or build order.
     pub(crate) hash: u128,
     /// Readable order key (a prefix of a printed signature), compared before the hash.
-    pub(crate) key: Box<str>,
+    pub(crate) key: Key,
     /// Polynomial-like degree (sum of positive exponents), for the order of sum terms.
     pub(crate) degree: u32,
 }
@@ -112,55 +173,105 @@ impl Context {
         self.one
     }
 
-    pub(crate) fn intern(&mut self, node: Node) -> Id {
-        let hash = self.structural_hash(&node);
+    /// Intern a sum given by borrowed parts; allocates only for a new node.
+    pub(crate) fn intern_add(&mut self, constant: Rational, terms: &[(Id, Rational)]) -> Id {
+        let mut h = StructHasher::new(3);
+        constant.hash_into(&mut h);
+        for (t, k) in terms {
+            h.word128(self.nodes[t.index()].hash);
+            k.hash_into(&mut h);
+        }
+        let hash = h.finish128();
+        let found = self.find(hash, |n| {
+            matches!(n, Node::Add { constant: c, terms: ts } if *c == constant && ts[..] == *terms)
+        });
+        match found {
+            Ok(id) => id,
+            Err(slot) => self.insert_new(
+                Node::Add {
+                    constant,
+                    terms: terms.into(),
+                },
+                hash,
+                slot,
+            ),
+        }
+    }
+
+    /// Intern a product given by borrowed parts; allocates only for a new node.
+    pub(crate) fn intern_mul(&mut self, coeff: Rational, factors: &[(Id, i32)]) -> Id {
+        let mut h = StructHasher::new(4);
+        coeff.hash_into(&mut h);
+        for (b, e) in factors {
+            h.word128(self.nodes[b.index()].hash);
+            h.word(*e as i64 as u64);
+        }
+        let hash = h.finish128();
+        let found = self.find(hash, |n| {
+            matches!(n, Node::Mul { coeff: c, factors: fs } if *c == coeff && fs[..] == *factors)
+        });
+        match found {
+            Ok(id) => id,
+            Err(slot) => self.insert_new(
+                Node::Mul {
+                    coeff,
+                    factors: factors.into(),
+                },
+                hash,
+                slot,
+            ),
+        }
+    }
+
+    /// The existing node with this hash that `same` accepts, or the free table slot.
+    fn find(&self, hash: u128, same: impl Fn(&Node) -> bool) -> std::result::Result<Id, u128> {
         let mut salt = 0u64;
         loop {
             let slot = salted(hash, salt);
             match self.table.get(&slot) {
-                None => {
-                    let id = Id(self.nodes.len() as u32);
-                    let key = self.make_key(&node);
-                    let degree = self.degree_of(&node);
-                    self.nodes.push(NodeData {
-                        node,
-                        hash,
-                        key,
-                        degree,
-                    });
-                    self.table.insert(slot, id);
-                    return id;
-                }
-                Some(&id) if self.nodes[id.index()].node == node => return id,
+                None => return Err(slot),
+                Some(&id) if same(&self.nodes[id.index()].node) => return Ok(id),
                 Some(_) => salt += 1,
             }
+        }
+    }
+
+    fn insert_new(&mut self, node: Node, hash: u128, slot: u128) -> Id {
+        let id = Id(self.nodes.len() as u32);
+        let key = self.make_key(&node);
+        let degree = self.degree_of(&node);
+        self.nodes.push(NodeData {
+            node,
+            hash,
+            key,
+            degree,
+        });
+        self.table.insert(slot, id);
+        id
+    }
+
+    pub(crate) fn intern(&mut self, node: Node) -> Id {
+        let hash = self.structural_hash(&node);
+        match self.find(hash, |n| *n == node) {
+            Ok(id) => id,
+            Err(slot) => self.insert_new(node, hash, slot),
         }
     }
 
     fn structural_hash(&self, node: &Node) -> u128 {
         let mut h = StructHasher::new(node.tag());
         match node {
-            Node::Num(r) => {
-                let (n, d) = r.hash_words();
-                h.bytes(&n);
-                h.bytes(&d);
-            }
+            Node::Num(r) => r.hash_into(&mut h),
             Node::Sym(s) => h.bytes(self.symbols[s.index()].name.as_bytes()),
             Node::Add { constant, terms } => {
-                let (n, d) = constant.hash_words();
-                h.bytes(&n);
-                h.bytes(&d);
+                constant.hash_into(&mut h);
                 for (t, k) in terms.iter() {
                     h.word128(self.nodes[t.index()].hash);
-                    let (n, d) = k.hash_words();
-                    h.bytes(&n);
-                    h.bytes(&d);
+                    k.hash_into(&mut h);
                 }
             }
             Node::Mul { coeff, factors } => {
-                let (n, d) = coeff.hash_words();
-                h.bytes(&n);
-                h.bytes(&d);
+                coeff.hash_into(&mut h);
                 for (b, e) in factors.iter() {
                     h.word128(self.nodes[b.index()].hash);
                     h.word(*e as i64 as u64);
@@ -193,56 +304,51 @@ impl Context {
         }
     }
 
-    fn make_key(&self, node: &Node) -> Box<str> {
-        let mut s = String::with_capacity(KEY_LEN + 8);
-        let push = |s: &mut String, part: &str| {
-            for c in part.chars() {
-                if s.len() + c.len_utf8() > KEY_LEN {
-                    return false;
-                }
-                s.push(c);
-            }
-            true
-        };
+    fn make_key(&self, node: &Node) -> Key {
+        let mut k = Key::new();
         match node {
             Node::Num(r) => {
-                push(&mut s, "#");
-                push(&mut s, &r.to_string());
+                k.push(b"#");
+                match r.to_i64() {
+                    Some(n) => k.push_int(n),
+                    None => k.push(r.to_string().as_bytes()),
+                };
             }
             Node::Sym(sym) => {
-                push(&mut s, &self.symbols[sym.index()].name);
+                k.push(self.symbols[sym.index()].name.as_bytes());
             }
             Node::Add { terms, .. } => {
                 // Sums sort after symbols and functions among the factors of a product.
-                push(&mut s, "~(");
+                k.push(b"~(");
                 for (i, (t, _)) in terms.iter().enumerate() {
-                    if (i > 0 && !push(&mut s, "+")) || !push(&mut s, &self.nodes[t.index()].key) {
+                    if (i > 0 && !k.push(b"+")) || !k.push(self.nodes[t.index()].key.as_bytes()) {
                         break;
                     }
                 }
             }
             Node::Mul { factors, .. } => {
                 for (i, (b, e)) in factors.iter().enumerate() {
-                    if (i > 0 && !push(&mut s, "*")) || !push(&mut s, &self.nodes[b.index()].key) {
+                    if (i > 0 && !k.push(b"*")) || !k.push(self.nodes[b.index()].key.as_bytes()) {
                         break;
                     }
-                    if *e != 1 && !push(&mut s, &format!("^{e}")) {
+                    if *e != 1 && !(k.push(b"^") && k.push_int(i64::from(*e))) {
                         break;
                     }
                 }
             }
             Node::Sin(a) | Node::Cos(a) | Node::Tan(a) | Node::Sqrt(a) => {
-                let f = match node {
-                    Node::Sin(_) => "sin(",
-                    Node::Cos(_) => "cos(",
-                    Node::Tan(_) => "tan(",
-                    _ => "sqrt(",
+                let f: &[u8] = match node {
+                    Node::Sin(_) => b"sin(",
+                    Node::Cos(_) => b"cos(",
+                    Node::Tan(_) => b"tan(",
+                    _ => b"sqrt(",
                 };
-                push(&mut s, f);
-                push(&mut s, &self.nodes[a.index()].key);
+                if k.push(f) {
+                    k.push(self.nodes[a.index()].key.as_bytes());
+                }
             }
         }
-        s.into_boxed_str()
+        k
     }
 
     /// The canonical order of two expressions (factors of a product, and the tie-break of

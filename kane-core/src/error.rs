@@ -74,6 +74,11 @@ pub enum Error {
         /// Description of the handle.
         what: String,
     },
+    /// A failure inside the engine that indicates a bug; please report it.
+    Internal {
+        /// What went wrong.
+        what: String,
+    },
     /// A truncation group with no symbols or the same symbol in two groups.
     BadTruncation {
         /// What is wrong.
@@ -120,6 +125,7 @@ impl fmt::Display for Error {
                 write!(f, "integer exponent overflows i32 in a power of {expr}")
             }
             Error::ForeignHandle { what } => write!(f, "{what} does not belong to this context"),
+            Error::Internal { what } => write!(f, "internal error in kane-core (a bug): {what}"),
             Error::BadTruncation { reason } => write!(f, "bad truncation orders: {reason}"),
         }
     }

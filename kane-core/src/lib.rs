@@ -24,7 +24,7 @@
 //! let e = cx.div(e, c).unwrap();
 //! let orders = Orders::new().group("states", 1, &[psi]).group("lambda", 1, &[lambda]);
 //! let t = cx.truncate(e, &orders).unwrap();
-//! assert_eq!(cx.to_text(t), "lambda*psi + psi");
+//! assert_eq!(cx.to_text(t), "psi + lambda*psi");
 //! ```
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
@@ -52,9 +52,9 @@ pub use collect::Monomial;
 pub use context::{Context, Id};
 pub use error::{Error, Result};
 pub use eval::Tape;
-pub use node::{Node, SPLICE_LIMIT};
+pub use node::{Node, PRODUCT_SPLICE_LIMIT, SUM_SPLICE_LIMIT};
 pub use print::latex_name;
 pub use rational::Rational;
-pub use rust::{RustCode, identifier};
+pub use rust::{RustCode, RustSource, identifier};
 pub use symbol::{Role, Symbol, SymbolInfo};
 pub use truncate::Orders;

@@ -1,5 +1,6 @@
 //! The node kinds of the expression DAG.
 
+use std::rc::Rc;
 use crate::{Id, Rational, Symbol};
 
 /// One interned node. Children are always older (smaller [`Id`]) than their parent.
@@ -7,10 +8,10 @@ use crate::{Id, Rational, Symbol};
 /// **Invariant:** nodes are canonical when interned:
 /// - `Add` has at least two parts (terms plus a non-zero constant), every coefficient is
 ///   non-zero, no term is a number, a `Mul` term has coefficient one, an `Add` term only
-///   appears when it is too large to splice (more than [`SPLICE_LIMIT`] terms), and terms
+///   appears when it is too large to splice (more than [`SUM_SPLICE_LIMIT`] terms), and terms
 ///   are sorted by the context's canonical order without repeats;
 /// - `Mul` has a non-zero coefficient, no number factors, non-zero exponents, a `Mul`
-///   factor only when too large to splice, distinct bases sorted by
+///   factor only when too large to splice (more than [`PRODUCT_SPLICE_LIMIT`]), distinct bases sorted by
 ///   `Context::canonical_cmp`, and is never just
 ///   `1 * x`; `sqrt(x)^e` keeps `|e| < 2` (even powers are pulled out as powers of `x`);
 /// - `sin`, `cos`, `tan` never take an argument of negative form (odd/even symmetry is
@@ -26,14 +27,14 @@ pub enum Node {
         /// The numeric part.
         constant: Rational,
         /// Terms with their rational coefficients.
-        terms: Box<[(Id, Rational)]>,
+        terms: Rc<[(Id, Rational)]>,
     },
     /// `coefficient * prod(base ^ exponent)`.
     Mul {
         /// The numeric part.
         coeff: Rational,
         /// Bases with their integer exponents.
-        factors: Box<[(Id, i32)]>,
+        factors: Rc<[(Id, i32)]>,
     },
     /// Sine.
     Sin(Id),
@@ -45,11 +46,15 @@ pub enum Node {
     Sqrt(Id),
 }
 
-/// Sums and products with more parts than this are kept whole (not flattened) when they
-/// become an operand of a larger sum or product. This bounds the cost of building long
-/// chains incrementally (a chain of `n` products costs `O(n * SPLICE_LIMIT)`, not
-/// `O(n^2)`); n-ary constructors and `expand` produce flat results for their own parts.
-pub const SPLICE_LIMIT: usize = 32;
+/// Sums with more terms than this are kept whole (not flattened) when they become an
+/// operand of a larger sum. This bounds the cost of building long chains incrementally
+/// (a chain of `n` additions costs `O(n * SUM_SPLICE_LIMIT)`, not `O(n^2)`); n-ary
+/// constructors and `expand` produce flat results for their own parts.
+pub const SUM_SPLICE_LIMIT: usize = 32;
+
+/// Products with more factors than this are kept whole when they become a factor of a
+/// larger product (chain rule and series products grow one factor at a time).
+pub const PRODUCT_SPLICE_LIMIT: usize = 12;
 
 impl Node {
     /// Children of the node, in order.

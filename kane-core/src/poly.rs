@@ -5,10 +5,12 @@
 use crate::node::Node;
 use crate::{Context, Error, Id, Rational, Result};
 use rustc_hash::FxHashMap;
-use std::collections::BTreeMap;
+use smallvec::SmallVec;
+use std::rc::Rc;
 
-/// Exponents of the variables, in the order the variables were given.
-pub(crate) type Mono = Vec<u16>;
+/// A monomial: (variable index, exponent > 0) pairs sorted by variable; the empty
+/// monomial is the constant one. Stored inline for up to two variables.
+pub(crate) type Mono = SmallVec<[(u16, u16); 2]>;
 
 /// Degree limits: each variable belongs to one group; each group has a maximum degree.
 #[derive(Clone, Debug)]
@@ -29,11 +31,18 @@ impl Limits {
     }
 
     fn admits(&self, m: &Mono) -> bool {
-        let mut deg = vec![0u32; self.orders.len()];
-        for (v, &e) in m.iter().enumerate() {
-            deg[self.group_of[v]] += u32::from(e);
+        if !self.truncated() {
+            return true;
         }
-        deg.iter().zip(&self.orders).all(|(d, o)| d <= o)
+        let mut deg: SmallVec<[u32; 4]> = SmallVec::from_elem(0, self.orders.len());
+        for &(v, e) in m {
+            let g = self.group_of[usize::from(v)];
+            deg[g] += u32::from(e);
+            if deg[g] > self.orders[g] {
+                return false;
+            }
+        }
+        true
     }
 
     /// Highest total degree a kept monomial can have (bounds the series lengths).
@@ -48,97 +57,126 @@ impl Limits {
     }
 }
 
-/// A polynomial: monomial -> coefficient, zero coefficients never stored.
+fn mono_mul(a: &Mono, b: &Mono) -> Mono {
+    let mut out = Mono::new();
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() || j < b.len() {
+        if j == b.len() || (i < a.len() && a[i].0 < b[j].0) {
+            out.push(a[i]);
+            i += 1;
+        } else if i == a.len() || b[j].0 < a[i].0 {
+            out.push(b[j]);
+            j += 1;
+        } else {
+            out.push((a[i].0, a[i].1.saturating_add(b[j].1)));
+            i += 1;
+            j += 1;
+        }
+    }
+    out
+}
+
+/// A polynomial: (monomial, coefficient) sorted by monomial, no zero coefficients.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Poly {
-    pub(crate) terms: BTreeMap<Mono, Id>,
+    pub(crate) terms: Vec<(Mono, Id)>,
+}
+
+impl Poly {
+    fn constant_part(&self) -> Option<Id> {
+        match self.terms.first() {
+            Some((m, c)) if m.is_empty() => Some(*c),
+            _ => None,
+        }
+    }
 }
 
 pub(crate) struct PolyAlgebra<'a> {
     pub(crate) ctx: &'a mut Context,
-    pub(crate) nvars: usize,
     pub(crate) limits: Limits,
 }
 
 impl PolyAlgebra<'_> {
-    fn zero_mono(&self) -> Mono {
-        vec![0; self.nvars]
-    }
-
     pub(crate) fn constant(&self, c: Id) -> Poly {
         let mut p = Poly::default();
         if !self.ctx.is_zero(c) {
-            p.terms.insert(self.zero_mono(), c);
+            p.terms.push((Mono::new(), c));
         }
         p
     }
 
     pub(crate) fn var(&mut self, v: usize) -> Poly {
-        let mut m = self.zero_mono();
-        m[v] = 1;
+        let mut m = Mono::new();
+        m.push((v as u16, 1));
         let mut p = Poly::default();
         if self.limits.admits(&m) {
-            p.terms.insert(m, self.ctx.one());
+            p.terms.push((m, self.ctx.one()));
         }
         p
     }
 
-    fn constant_part(&self, p: &Poly) -> Id {
-        p.terms
-            .get(&self.zero_mono())
-            .copied()
-            .unwrap_or(self.ctx.zero())
+    fn constant_of(&self, p: &Poly) -> Id {
+        p.constant_part().unwrap_or(self.ctx.zero())
     }
 
     fn without_constant(&self, p: &Poly) -> Poly {
-        let mut q = p.clone();
-        q.terms.remove(&self.zero_mono());
-        q
-    }
-
-    /// `sum(k_i * p_i)`.
-    pub(crate) fn combine(&mut self, parts: &[(&Poly, Rational)]) -> Poly {
-        let mut acc: BTreeMap<Mono, Vec<(Id, Rational)>> = BTreeMap::new();
-        for (p, k) in parts {
-            for (m, c) in &p.terms {
-                acc.entry(m.clone()).or_default().push((*c, k.clone()));
-            }
+        Poly {
+            terms: p.terms.iter().filter(|(m, _)| !m.is_empty()).cloned().collect(),
         }
-        self.finish(acc)
     }
 
-    fn finish(&mut self, acc: BTreeMap<Mono, Vec<(Id, Rational)>>) -> Poly {
+    /// Group `(monomial, coefficient, factor)` triples by monomial and sum each group.
+    fn gather(&mut self, mut items: Vec<(Mono, Id, Rational)>) -> Poly {
+        items.sort_by(|a, b| a.0.cmp(&b.0));
         let mut out = Poly::default();
-        for (m, items) in acc {
-            let c = if items.len() == 1 && items[0].1.is_one() {
-                items[0].0
+        let mut i = 0;
+        while i < items.len() {
+            let mut j = i + 1;
+            while j < items.len() && items[j].0 == items[i].0 {
+                j += 1;
+            }
+            let c = if j == i + 1 && items[i].2.is_one() {
+                items[i].1
             } else {
-                self.ctx.linear_combination(&Rational::zero(), &items)
+                let group: Vec<(Id, Rational)> =
+                    items[i..j].iter().map(|(_, c, k)| (*c, k.clone())).collect();
+                self.ctx.linear_combination(&Rational::zero(), &group)
             };
             if !self.ctx.is_zero(c) {
-                out.terms.insert(m, c);
+                out.terms.push((items[i].0.clone(), c));
             }
+            i = j;
         }
         out
     }
 
+    /// `sum(k_i * p_i)`.
+    pub(crate) fn combine(&mut self, parts: &[(&Poly, Rational)]) -> Poly {
+        if let [(p, k)] = parts
+            && k.is_one()
+        {
+            return (*p).clone();
+        }
+        let items = parts
+            .iter()
+            .flat_map(|(p, k)| p.terms.iter().map(move |(m, c)| (m.clone(), *c, k.clone())))
+            .collect();
+        self.gather(items)
+    }
+
     pub(crate) fn mul(&mut self, a: &Poly, b: &Poly) -> Poly {
-        let mut acc: BTreeMap<Mono, Vec<(Id, Rational)>> = BTreeMap::new();
+        let mut items = Vec::with_capacity(a.terms.len() * b.terms.len());
         for (ma, ca) in &a.terms {
             for (mb, cb) in &b.terms {
-                let m: Mono = ma
-                    .iter()
-                    .zip(mb)
-                    .map(|(x, y)| x.saturating_add(*y))
-                    .collect();
+                let m = mono_mul(ma, mb);
                 if !self.limits.admits(&m) {
                     continue;
                 }
                 let c = self.ctx.mul(*ca, *cb);
-                acc.entry(m).or_default().push((c, Rational::one()));
+                items.push((m, c, Rational::one()));
             }
         }
-        self.finish(acc)
+        self.gather(items)
     }
 
     pub(crate) fn scale(&mut self, p: &Poly, c: Id) -> Poly {
@@ -146,13 +184,16 @@ impl PolyAlgebra<'_> {
         for (m, k) in &p.terms {
             let v = self.ctx.mul(*k, c);
             if !self.ctx.is_zero(v) {
-                out.terms.insert(m.clone(), v);
+                out.terms.push((m.clone(), v));
             }
         }
         out
     }
 
     pub(crate) fn pow(&mut self, p: &Poly, e: u32) -> Poly {
+        if e == 1 {
+            return p.clone();
+        }
         let one = self.ctx.one();
         let mut result = self.constant(one);
         let mut base = p.clone();
@@ -169,29 +210,45 @@ impl PolyAlgebra<'_> {
         result
     }
 
-    /// `sum_k coeffs[k] * h^k` for the nilpotent part `h` (series in a truncated algebra).
-    fn series(&mut self, h: &Poly, coeffs: &mut dyn FnMut(&mut Context, u32) -> Id) -> Poly {
-        let one = self.ctx.one();
-        let mut power = self.constant(one);
-        let mut parts: Vec<Poly> = Vec::new();
+    /// Powers `h^1 .. h^K` of a nilpotent part, up to the last non-zero one.
+    fn powers(&mut self, h: &Poly) -> Vec<Poly> {
         let max = self.limits.max_total();
-        let mut k = 0u32;
-        loop {
-            let c = coeffs(self.ctx, k);
-            if !self.ctx.is_zero(c) {
-                parts.push(self.scale(&power, c));
-            }
-            if k >= max {
-                break;
-            }
-            power = self.mul(&power, h);
-            if power.terms.is_empty() {
-                break;
-            }
-            k += 1;
+        let mut out: Vec<Poly> = Vec::new();
+        if h.terms.is_empty() {
+            return out;
         }
-        let refs: Vec<(&Poly, Rational)> = parts.iter().map(|p| (p, Rational::one())).collect();
-        self.combine(&refs)
+        out.push(h.clone());
+        while (out.len() as u32) < max {
+            let next = {
+                let last = &out[out.len() - 1];
+                self.mul(last, h)
+            };
+            if next.terms.is_empty() {
+                break;
+            }
+            out.push(next);
+        }
+        out
+    }
+
+    /// `c_0 + sum_k c_k h^k` from precomputed powers, with `coeffs(k)` giving `c_k`.
+    fn series(&mut self, powers: &[Poly], coeffs: &mut dyn FnMut(&mut Context, u32) -> Id) -> Poly {
+        let mut items: Vec<(Mono, Id, Rational)> = Vec::new();
+        let c0 = coeffs(self.ctx, 0);
+        if !self.ctx.is_zero(c0) {
+            items.push((Mono::new(), c0, Rational::one()));
+        }
+        for (i, p) in powers.iter().enumerate() {
+            let c = coeffs(self.ctx, i as u32 + 1);
+            if self.ctx.is_zero(c) {
+                continue;
+            }
+            for (m, k) in &p.terms {
+                let v = self.ctx.mul(*k, c);
+                items.push((m.clone(), v, Rational::one()));
+            }
+        }
+        self.gather(items)
     }
 
     fn need_truncation(&self, what: Id) -> Result<()> {
@@ -211,7 +268,7 @@ impl PolyAlgebra<'_> {
 
     /// `1 / p` as a series about the constant part.
     pub(crate) fn inverse(&mut self, p: &Poly, what: Id) -> Result<Poly> {
-        let c0 = self.constant_part(p);
+        let c0 = self.constant_of(p);
         let h = self.without_constant(p);
         if h.terms.is_empty() {
             let r = self.ctx.recip(c0)?;
@@ -224,7 +281,8 @@ impl PolyAlgebra<'_> {
             });
         }
         let inv = self.ctx.recip(c0)?;
-        Ok(self.series(&h, &mut |ctx, k| {
+        let powers = self.powers(&h);
+        Ok(self.series(&powers, &mut |ctx, k| {
             let sign = if k % 2 == 0 { 1 } else { -1 };
             let p = ctx.pow(inv, k as i32 + 1).unwrap_or(inv);
             ctx.scale(p, &Rational::from_int(sign))
@@ -233,7 +291,7 @@ impl PolyAlgebra<'_> {
 
     /// sin, cos or tan of `p` as a series about the constant part.
     pub(crate) fn trig(&mut self, p: &Poly, kind: &Node, what: Id) -> Result<Poly> {
-        let c0 = self.constant_part(p);
+        let c0 = self.constant_of(p);
         let h = self.without_constant(p);
         if !h.terms.is_empty() {
             self.need_truncation(what)?;
@@ -241,7 +299,21 @@ impl PolyAlgebra<'_> {
         // sin(c0 + h) = sin c0 cos h + cos c0 sin h
         let sin_c0 = self.ctx.sin(c0);
         let cos_c0 = self.ctx.cos(c0);
-        let even = self.series(&h, &mut |ctx, k| {
+        let powers = self.powers(&h);
+        if powers.len() == 1 && !matches!(kind, Node::Tan(_)) {
+            // h^2 = 0: sin(c0 + h) = sin c0 + cos c0 h, cos(c0 + h) = cos c0 - sin c0 h.
+            let (c, d, sign) = match kind {
+                Node::Sin(_) => (sin_c0, cos_c0, Rational::one()),
+                _ => (cos_c0, sin_c0, Rational::from_int(-1)),
+            };
+            let mut items = vec![(Mono::new(), c, Rational::one())];
+            for (m, k) in &h.terms {
+                let v = self.ctx.mul(*k, d);
+                items.push((m.clone(), v, sign.clone()));
+            }
+            return Ok(self.gather(items));
+        }
+        let even = self.series(&powers, &mut |ctx, k| {
             if k % 2 == 1 {
                 return ctx.zero();
             }
@@ -250,7 +322,7 @@ impl PolyAlgebra<'_> {
                 .mul(&Rational::factorial(k).recip().unwrap_or_else(Rational::one));
             ctx.num(r)
         });
-        let odd = self.series(&h, &mut |ctx, k| {
+        let odd = self.series(&powers, &mut |ctx, k| {
             if k % 2 == 0 {
                 return ctx.zero();
             }
@@ -259,33 +331,35 @@ impl PolyAlgebra<'_> {
                 .mul(&Rational::factorial(k).recip().unwrap_or_else(Rational::one));
             ctx.num(r)
         });
-        let sin_p = {
-            let a = self.scale(&even, sin_c0);
-            let b = self.scale(&odd, cos_c0);
-            self.combine(&[(&a, Rational::one()), (&b, Rational::one())])
+        let sin_p = |alg: &mut Self| {
+            let a = alg.scale(&even, sin_c0);
+            let b = alg.scale(&odd, cos_c0);
+            alg.combine(&[(&a, Rational::one()), (&b, Rational::one())])
         };
-        let cos_p = {
-            let a = self.scale(&even, cos_c0);
-            let b = self.scale(&odd, sin_c0);
-            self.combine(&[(&a, Rational::one()), (&b, Rational::from_int(-1))])
+        let cos_p = |alg: &mut Self| {
+            let a = alg.scale(&even, cos_c0);
+            let b = alg.scale(&odd, sin_c0);
+            alg.combine(&[(&a, Rational::one()), (&b, Rational::from_int(-1))])
         };
         match kind {
-            Node::Sin(_) => Ok(sin_p),
-            Node::Cos(_) => Ok(cos_p),
+            Node::Sin(_) => Ok(sin_p(self)),
+            Node::Cos(_) => Ok(cos_p(self)),
             _ => {
                 if h.terms.is_empty() {
                     let t = self.ctx.tan(c0);
                     return Ok(self.constant(t));
                 }
-                let inv = self.inverse(&cos_p, what)?;
-                Ok(self.mul(&sin_p, &inv))
+                let s = sin_p(self);
+                let c = cos_p(self);
+                let inv = self.inverse(&c, what)?;
+                Ok(self.mul(&s, &inv))
             }
         }
     }
 
     /// `sqrt(p)` as a series about the constant part.
     pub(crate) fn sqrt(&mut self, p: &Poly, what: Id) -> Result<Poly> {
-        let c0 = self.constant_part(p);
+        let c0 = self.constant_of(p);
         let h = self.without_constant(p);
         let s0 = self.ctx.sqrt(c0)?;
         if h.terms.is_empty() {
@@ -299,7 +373,8 @@ impl PolyAlgebra<'_> {
         }
         let inv = self.ctx.recip(c0)?;
         // sqrt(c0 + h) = sqrt(c0) * sum binom(1/2, k) (h / c0)^k
-        Ok(self.series(&h, &mut |ctx, k| {
+        let powers = self.powers(&h);
+        Ok(self.series(&powers, &mut |ctx, k| {
             let p = ctx.pow(inv, k as i32).unwrap_or(inv);
             let m = ctx.mul(s0, p);
             ctx.scale(m, &Rational::binom_half(k))
@@ -310,13 +385,11 @@ impl PolyAlgebra<'_> {
     pub(crate) fn to_expr(&mut self, p: &Poly, vars: &[Id]) -> Id {
         let mut parts = Vec::with_capacity(p.terms.len());
         for (m, c) in &p.terms {
-            let mut items: Vec<Id> = vec![*c];
-            for (v, &e) in m.iter().enumerate() {
-                for _ in 0..e {
-                    items.push(vars[v]);
-                }
-            }
-            parts.push(self.ctx.product(items));
+            let mut items: Vec<(Id, i64)> = vec![(*c, 1)];
+            items.extend(m.iter().map(|&(v, e)| (vars[usize::from(v)], i64::from(e))));
+            // Positive powers only: cannot divide by zero.
+            let t = self.ctx.power_product(&items).unwrap_or(*c);
+            parts.push(t);
         }
         self.ctx.sum(parts)
     }
@@ -334,7 +407,8 @@ impl Context {
             vars.iter().enumerate().map(|(i, v)| (*v, i)).collect();
         let order = self.topo_order(exprs);
         // Which nodes mention a variable at all: the others are constants.
-        let mut depends: FxHashMap<Id, bool> = FxHashMap::default();
+        let mut depends: FxHashMap<Id, bool> =
+            FxHashMap::with_capacity_and_hasher(order.len(), Default::default());
         for &id in &order {
             let dep = var_index.contains_key(&id)
                 || self.nodes[id.index()]
@@ -343,40 +417,41 @@ impl Context {
                     .any(|c| depends.get(&c).copied().unwrap_or(false));
             depends.insert(id, dep);
         }
-        let nvars = vars.len();
-        let mut alg = PolyAlgebra {
-            ctx: self,
-            nvars,
-            limits,
-        };
-        let mut polys: FxHashMap<Id, Poly> = FxHashMap::default();
+        let mut alg = PolyAlgebra { ctx: self, limits };
+        let mut polys: FxHashMap<Id, Rc<Poly>> = FxHashMap::default();
         for &id in &order {
             if !depends[&id] {
                 continue;
             }
             let node = alg.ctx.nodes[id.index()].node.clone();
-            let get = |polys: &FxHashMap<Id, Poly>, alg: &PolyAlgebra, c: Id| -> Poly {
-                polys.get(&c).cloned().unwrap_or_else(|| alg.constant(c))
+            let get = |polys: &FxHashMap<Id, Rc<Poly>>, alg: &PolyAlgebra, c: Id| -> Rc<Poly> {
+                polys
+                    .get(&c)
+                    .cloned()
+                    .unwrap_or_else(|| Rc::new(alg.constant(c)))
             };
             let p = match &node {
                 Node::Num(_) => continue,
                 Node::Sym(_) => alg.var(var_index[&id]),
                 Node::Add { constant, terms } => {
-                    let cst = alg.ctx.num(constant.clone());
-                    let mut owned: Vec<(Poly, Rational)> =
-                        vec![(alg.constant(cst), Rational::one())];
-                    for (t, k) in terms.iter() {
-                        owned.push((get(&polys, &alg, *t), k.clone()));
+                    let mut items: Vec<(Mono, Id, Rational)> = Vec::new();
+                    if !constant.is_zero() {
+                        let one = alg.ctx.one();
+                        items.push((Mono::new(), one, constant.clone()));
                     }
-                    let refs: Vec<(&Poly, Rational)> =
-                        owned.iter().map(|(p, k)| (p, k.clone())).collect();
-                    alg.combine(&refs)
+                    for (t, k) in terms.iter() {
+                        let pt = get(&polys, &alg, *t);
+                        items.extend(pt.terms.iter().map(|(m, c)| (m.clone(), *c, k.clone())));
+                    }
+                    alg.gather(items)
                 }
                 Node::Mul { coeff, factors } => {
-                    let c = alg.ctx.num(coeff.clone());
-                    let mut acc = alg.constant(c);
-                    // Constant factors are multiplied in as one coefficient.
+                    let mut acc: Option<Poly> = None;
+                    // Constant factors (and the coefficient) multiply every coefficient.
                     let mut consts: Vec<(Id, i64)> = Vec::new();
+                    if !coeff.is_one() {
+                        consts.push((alg.ctx.num(coeff.clone()), 1));
+                    }
                     for (b, e) in factors.iter() {
                         if !depends[b] {
                             consts.push((*b, i64::from(*e)));
@@ -391,11 +466,23 @@ impl Context {
                                 .map_err(|err| with_symbol(err, alg.ctx, *b, vars))?;
                             alg.pow(&inv, e.unsigned_abs())
                         };
-                        acc = alg.mul(&acc, &pe);
+                        acc = Some(match acc {
+                            None => pe,
+                            Some(a) => alg.mul(&a, &pe),
+                        });
                     }
+                    let mut acc = acc.unwrap_or_default();
                     if !consts.is_empty() {
-                        let k = alg.ctx.power_product(&consts)?;
-                        acc = alg.scale(&acc, k);
+                        let mut out = Poly::default();
+                        for (m, c) in &acc.terms {
+                            let mut items = consts.clone();
+                            items.push((*c, 1));
+                            let v = alg.ctx.power_product(&items)?;
+                            if !alg.ctx.is_zero(v) {
+                                out.terms.push((m.clone(), v));
+                            }
+                        }
+                        acc = out;
                     }
                     acc
                 }
@@ -410,11 +497,14 @@ impl Context {
                         .map_err(|err| with_symbol(err, alg.ctx, id, vars))?
                 }
             };
-            polys.insert(id, p);
+            polys.insert(id, Rc::new(p));
         }
         Ok(exprs
             .iter()
-            .map(|e| polys.get(e).cloned().unwrap_or_else(|| alg.constant(*e)))
+            .map(|e| match polys.get(e) {
+                Some(p) => (**p).clone(),
+                None => alg.constant(*e),
+            })
             .collect())
     }
 }

@@ -3,17 +3,33 @@
 //! Every DAG node used more than once becomes one `let`; single-use nodes are inlined
 //! into their parent up to a bounded nesting depth (deeper chains are cut into `let`s
 //! too), so the emitted code is linear in the DAG size and never deeply nested.
+//! Source text is produced first (cheap); [`Context::to_rust`] lexes it into tokens.
 
 use crate::node::Node;
-use crate::{Context, Id, Result, Symbol};
-use proc_macro2::{Ident, Literal, Span, TokenStream};
-use quote::quote;
-use rustc_hash::FxHashMap;
+use crate::{Context, Error, Id, Result, Symbol};
+use proc_macro2::TokenStream;
+use rustc_hash::{FxHashMap, FxHashSet};
+use std::fmt::Write;
 
 /// Deepest nesting of inlined single-use subexpressions before a `let` is cut.
 const MAX_INLINE_DEPTH: u32 = 6;
 
-/// Generated Rust for a set of expressions.
+/// Generated Rust source for a set of expressions.
+#[derive(Clone, Debug)]
+pub struct RustSource {
+    /// `let` statements, in dependency order, to place before the outputs are used.
+    pub bindings: String,
+    /// One `f64` expression per input expression.
+    pub outputs: Vec<String>,
+    /// Number of `let` temporaries.
+    pub temporaries: usize,
+    /// Floating-point operations in the emitted code (+, -, *, /, powi, sqrt, sin, ...).
+    pub operations: usize,
+    /// DAG nodes of the input expressions.
+    pub dag_nodes: usize,
+}
+
+/// Generated Rust for a set of expressions, as tokens.
 #[derive(Clone, Debug)]
 pub struct RustCode {
     /// `let` statements, in dependency order, to place before the outputs are used.
@@ -36,20 +52,42 @@ enum Prec {
 }
 
 struct Emitted {
-    tokens: TokenStream,
+    text: String,
     prec: Prec,
     depth: u32,
 }
 
 impl Context {
-    /// Emit Rust for `exprs`. `symbol` gives the tokens for each symbol's `f64` value
-    /// (an atomic expression such as `p.a` or `x[3]`). Subexpressions made only of
-    /// numbers are folded to literals.
+    /// Emit Rust tokens for `exprs`; see [`Context::to_rust_source`].
     pub fn to_rust(
         &self,
         exprs: &[Id],
         symbol: &dyn Fn(Symbol) -> TokenStream,
     ) -> Result<RustCode> {
+        let src = self.to_rust_source(exprs, &|s| symbol(s).to_string())?;
+        let lex = |s: &str| -> Result<TokenStream> {
+            s.parse().map_err(|e| Error::Internal {
+                what: format!("generated Rust does not lex ({e}): {s:.200}"),
+            })
+        };
+        Ok(RustCode {
+            bindings: lex(&src.bindings)?,
+            outputs: src.outputs.iter().map(|o| lex(o)).collect::<Result<_>>()?,
+            temporaries: src.temporaries,
+            operations: src.operations,
+            dag_nodes: src.dag_nodes,
+        })
+    }
+
+    /// Emit Rust source for `exprs`. `symbol` gives the source of each symbol's `f64`
+    /// value (an atomic expression such as `p.a` or `x[3]`). Subexpressions made only of
+    /// numbers are folded to literals. Temporaries are named `sin_psi` (a function of a
+    /// symbol) or `t<k>`, so symbol sources must not use those names.
+    pub fn to_rust_source(
+        &self,
+        exprs: &[Id],
+        symbol: &dyn Fn(Symbol) -> String,
+    ) -> Result<RustSource> {
         for &e in exprs {
             self.check(e)?;
         }
@@ -63,47 +101,51 @@ impl Context {
         for &e in exprs {
             *uses.entry(e).or_default() += 1;
         }
-        let mut constant: FxHashMap<Id, f64> = FxHashMap::default();
-        let mut emitted: FxHashMap<Id, Emitted> = FxHashMap::default();
-        let mut names: FxHashMap<Id, Ident> = FxHashMap::default();
-        let mut taken: rustc_hash::FxHashSet<String> = Default::default();
-        let mut bindings = TokenStream::new();
-        let mut temporaries = 0usize;
-        let mut operations = 0usize;
+        let mut em = Emitter {
+            cx: self,
+            symbol,
+            sym_text: FxHashMap::default(),
+            constant: FxHashMap::default(),
+            emitted: FxHashMap::default(),
+            names: FxHashMap::default(),
+            taken: FxHashSet::default(),
+            bindings: String::new(),
+            temporaries: 0,
+            operations: 0,
+        };
         for &id in &order {
-            if let Some(v) = self.fold_constant(id, &constant) {
-                constant.insert(id, v);
+            if let Some(v) = self.fold_constant(id, &em.constant) {
+                em.constant.insert(id, v);
                 continue;
             }
-            let e = self.emit_node(id, symbol, &constant, &names, &mut emitted, &mut operations);
+            let e = em.node(id);
             let hoist = !matches!(self.nodes[id.index()].node, Node::Sym(_))
                 && (uses[&id] > 1 || e.depth >= MAX_INLINE_DEPTH);
             if hoist {
-                let name = self.temp_name(id, temporaries, &mut taken);
-                let tokens = e.tokens;
-                bindings.extend(quote! { let #name = #tokens; });
-                names.insert(id, name);
-                temporaries += 1;
+                let name = em.temp_name(id);
+                let _ = writeln!(em.bindings, "let {name} = {};", e.text);
+                em.names.insert(id, name);
+                em.temporaries += 1;
             } else {
-                emitted.insert(id, e);
+                em.emitted.insert(id, e);
             }
         }
         let mut outputs = Vec::with_capacity(exprs.len());
         for &e in exprs {
-            outputs.push(match (constant.get(&e), names.get(&e)) {
+            outputs.push(match (em.constant.get(&e), em.names.get(&e)) {
                 (Some(v), _) => literal(*v),
-                (None, Some(n)) => quote! { #n },
-                _ => match emitted.get(&e) {
-                    Some(em) => em.tokens.clone(),
-                    None => symbol_tokens(self, e, symbol),
+                (None, Some(n)) => n.clone(),
+                _ => match em.emitted.get(&e) {
+                    Some(x) => x.text.clone(),
+                    None => em.sym(e),
                 },
             });
         }
-        Ok(RustCode {
-            bindings,
+        Ok(RustSource {
+            bindings: em.bindings,
             outputs,
-            temporaries,
-            operations,
+            temporaries: em.temporaries,
+            operations: em.operations,
             dag_nodes: order.len(),
         })
     }
@@ -133,188 +175,166 @@ impl Context {
             Node::Sqrt(a) => c(a)?.sqrt(),
         })
     }
+}
 
-    fn temp_name(
-        &self,
-        id: Id,
-        counter: usize,
-        taken: &mut rustc_hash::FxHashSet<String>,
-    ) -> Ident {
-        let readable = match &self.nodes[id.index()].node {
+struct Emitter<'a> {
+    cx: &'a Context,
+    symbol: &'a dyn Fn(Symbol) -> String,
+    sym_text: FxHashMap<Symbol, String>,
+    constant: FxHashMap<Id, f64>,
+    emitted: FxHashMap<Id, Emitted>,
+    names: FxHashMap<Id, String>,
+    taken: FxHashSet<String>,
+    bindings: String,
+    temporaries: usize,
+    operations: usize,
+}
+
+impl Emitter<'_> {
+    fn sym(&mut self, id: Id) -> String {
+        match self.cx.node(id) {
+            Node::Sym(s) => {
+                let f = self.symbol;
+                self.sym_text.entry(*s).or_insert_with(|| f(*s)).clone()
+            }
+            _ => "f64::NAN".into(),
+        }
+    }
+
+    fn temp_name(&mut self, id: Id) -> String {
+        let readable = match &self.cx.nodes[id.index()].node {
             Node::Sin(a) | Node::Cos(a) | Node::Tan(a) | Node::Sqrt(a) => {
-                let f = match &self.nodes[id.index()].node {
+                let f = match &self.cx.nodes[id.index()].node {
                     Node::Sin(_) => "sin",
                     Node::Cos(_) => "cos",
                     Node::Tan(_) => "tan",
                     _ => "sqrt",
                 };
-                match &self.nodes[a.index()].node {
-                    Node::Sym(s) => Some(format!("{f}_{}", identifier(self.name(*s)))),
+                match &self.cx.nodes[a.index()].node {
+                    Node::Sym(s) => Some(format!("{f}_{}", identifier(self.cx.name(*s)))),
                     _ => None,
                 }
             }
             _ => None,
         };
         let name = match readable {
-            Some(n) if !taken.contains(&n) => n,
-            _ => format!("t{counter}"),
+            Some(n) if !self.taken.contains(&n) => n,
+            _ => format!("t{}", self.temporaries),
         };
-        taken.insert(name.clone());
-        Ident::new(&name, Span::call_site())
+        self.taken.insert(name.clone());
+        name
     }
 
-    fn emit_node(
-        &self,
-        id: Id,
-        symbol: &dyn Fn(Symbol) -> TokenStream,
-        constant: &FxHashMap<Id, f64>,
-        names: &FxHashMap<Id, Ident>,
-        emitted: &mut FxHashMap<Id, Emitted>,
-        ops: &mut usize,
-    ) -> Emitted {
-        // A child as an operand needing at least `need`, and its inline depth.
-        let mut child = |c: Id, need: Prec| -> (TokenStream, u32) {
-            let (t, p, d) = if let Some(v) = constant.get(&c) {
-                let p = if *v < 0.0 || !v.is_finite() {
-                    Prec::Prod
-                } else {
-                    Prec::Atom
-                };
-                (literal(*v), p, 0)
-            } else if let Some(n) = names.get(&c) {
-                (quote! { #n }, Prec::Atom, 0)
-            } else if let Some(e) = emitted.remove(&c) {
-                (e.tokens, e.prec, e.depth)
-            } else {
-                (symbol_tokens(self, c, symbol), Prec::Atom, 0)
-            };
-            if p < need {
-                (quote! { (#t) }, d)
-            } else {
-                (t, d)
-            }
+    /// A child as an operand that needs at least `need`, with its inline depth.
+    fn child(&mut self, c: Id, need: Prec) -> (String, u32) {
+        let (t, p, d) = if let Some(v) = self.constant.get(&c) {
+            let p = if *v < 0.0 || !v.is_finite() { Prec::Prod } else { Prec::Atom };
+            (literal(*v), p, 0)
+        } else if let Some(n) = self.names.get(&c) {
+            (n.clone(), Prec::Atom, 0)
+        } else if let Some(e) = self.emitted.remove(&c) {
+            (e.text, e.prec, e.depth)
+        } else {
+            (self.sym(c), Prec::Atom, 0)
         };
-        let node = &self.nodes[id.index()].node;
-        match node {
-            Node::Sym(s) => Emitted {
-                tokens: symbol(*s),
+        if p < need { (format!("({t})"), d) } else { (t, d) }
+    }
+
+    fn node(&mut self, id: Id) -> Emitted {
+        let cx = self.cx;
+        match &cx.nodes[id.index()].node {
+            Node::Sym(_) => Emitted {
+                text: self.sym(id),
                 prec: Prec::Atom,
                 depth: 0,
             },
             Node::Num(r) => Emitted {
-                tokens: literal(r.to_f64()),
+                text: literal(r.to_f64()),
                 prec: Prec::Atom,
                 depth: 0,
             },
             Node::Add { constant: k, terms } => {
-                let mut tokens = TokenStream::new();
+                let mut text = String::new();
                 let mut depth = 0;
                 for (i, (t, q)) in terms.iter().enumerate() {
-                    let (ct, d) = child(*t, Prec::Prod);
+                    let (ct, d) = self.child(*t, Prec::Prod);
                     depth = depth.max(d);
                     let neg = q.is_negative();
-                    let mag = q.abs();
                     if i == 0 && neg {
-                        tokens.extend(quote! { - });
+                        text.push('-');
                     } else if i > 0 {
-                        *ops += 1;
-                        tokens.extend(if neg {
-                            quote! { - }
-                        } else {
-                            quote! { + }
-                        });
+                        self.operations += 1;
+                        text.push_str(if neg { " - " } else { " + " });
                     }
-                    if mag.is_one() {
-                        tokens.extend(ct);
-                    } else {
-                        *ops += 1;
-                        let l = literal(mag.to_f64());
-                        tokens.extend(quote! { #l * #ct });
+                    let mag = q.abs();
+                    if !mag.is_one() {
+                        self.operations += 1;
+                        text.push_str(&literal(mag.to_f64()));
+                        text.push_str(" * ");
                     }
+                    text.push_str(&ct);
                 }
                 if !k.is_zero() {
-                    *ops += 1;
-                    let l = literal(k.abs().to_f64());
-                    tokens.extend(if k.is_negative() {
-                        quote! { - #l }
-                    } else {
-                        quote! { + #l }
-                    });
+                    self.operations += 1;
+                    text.push_str(if k.is_negative() { " - " } else { " + " });
+                    text.push_str(&literal(k.abs().to_f64()));
                 }
                 Emitted {
-                    tokens,
+                    text,
                     prec: Prec::Sum,
                     depth: depth + 1,
                 }
             }
             Node::Mul { coeff, factors } => {
-                let mut num = Vec::new();
-                let mut den = Vec::new();
+                let mut num: Vec<String> = Vec::new();
+                let mut den: Vec<String> = Vec::new();
+                let mut den_atomic = true;
                 let mut depth = 0;
                 let mag = coeff.abs();
                 if !mag.is_one() {
                     num.push(literal(mag.to_f64()));
                 }
                 for (b, e) in factors.iter() {
-                    let single_atom = *e != 1 && *e != -1;
-                    let need = if single_atom { Prec::Atom } else { Prec::Prod };
-                    let (ct, d) = child(*b, need);
-                    depth = depth.max(d);
                     let p = e.unsigned_abs();
+                    let need = if p == 1 && *e > 0 { Prec::Prod } else { Prec::Atom };
+                    let (ct, d) = self.child(*b, need);
+                    depth = depth.max(d);
                     let tok = if p == 1 {
                         ct
                     } else {
-                        *ops += 1;
-                        let lit = Literal::i32_unsuffixed(p as i32);
-                        quote! { #ct.powi(#lit) }
+                        self.operations += 1;
+                        format!("{ct}.powi({p})")
                     };
-                    if *e > 0 { num.push(tok) } else { den.push(tok) }
+                    if *e > 0 {
+                        num.push(tok);
+                    } else {
+                        den.push(tok);
+                    }
                 }
-                let single_den = den.len() == 1;
-                let mut tokens = TokenStream::new();
+                if den.len() > 1 {
+                    den_atomic = false;
+                }
+                let mut text = String::new();
                 if coeff.is_negative() {
-                    tokens.extend(quote! { - });
+                    text.push('-');
                 }
                 if num.is_empty() {
-                    tokens.extend(quote! { 1.0 });
+                    text.push_str("1.0");
                 }
-                for (i, t) in num.into_iter().enumerate() {
+                for (i, t) in num.iter().enumerate() {
                     if i > 0 {
-                        *ops += 1;
-                        tokens.extend(quote! { * });
+                        self.operations += 1;
+                        text.push_str(" * ");
                     }
-                    tokens.extend(t);
+                    text.push_str(t);
                 }
                 if !den.is_empty() {
-                    *ops += den.len();
-                    let mut d = TokenStream::new();
-                    for (i, t) in den.into_iter().enumerate() {
-                        if i > 0 {
-                            d.extend(quote! { * });
-                        }
-                        d.extend(t);
-                    }
-                    // A single atomic denominator needs no parentheses; any product does.
-                    let atomic = single_den
-                        && factors.iter().filter(|f| f.1 < 0).all(|f| {
-                            f.1 != -1 || {
-                                let c = f.0;
-                                constant.get(&c).is_some_and(|v| *v >= 0.0)
-                                    || names.contains_key(&c)
-                                    || matches!(
-                                        self.nodes[c.index()].node,
-                                        Node::Sym(_)
-                                            | Node::Sin(_)
-                                            | Node::Cos(_)
-                                            | Node::Tan(_)
-                                            | Node::Sqrt(_)
-                                    )
-                            }
-                        });
-                    if atomic {
-                        tokens.extend(quote! { / #d });
+                    self.operations += den.len();
+                    let joined = den.join(" * ");
+                    if den_atomic {
+                        let _ = write!(text, " / {joined}");
                     } else {
-                        tokens.extend(quote! { / (#d) });
+                        let _ = write!(text, " / ({joined})");
                     }
                 }
                 let prec = if !coeff.is_negative()
@@ -327,22 +347,22 @@ impl Context {
                     Prec::Prod
                 };
                 Emitted {
-                    tokens,
+                    text,
                     prec,
                     depth: depth + 1,
                 }
             }
-            Node::Sin(a) | Node::Cos(a) | Node::Tan(a) | Node::Sqrt(a) => {
-                let (ct, d) = child(*a, Prec::Atom);
-                *ops += 1;
-                let tokens = match node {
-                    Node::Sin(_) => quote! { #ct.sin() },
-                    Node::Cos(_) => quote! { #ct.cos() },
-                    Node::Tan(_) => quote! { #ct.tan() },
-                    _ => quote! { #ct.sqrt() },
+            node @ (Node::Sin(a) | Node::Cos(a) | Node::Tan(a) | Node::Sqrt(a)) => {
+                let (ct, d) = self.child(*a, Prec::Atom);
+                self.operations += 1;
+                let f = match node {
+                    Node::Sin(_) => "sin",
+                    Node::Cos(_) => "cos",
+                    Node::Tan(_) => "tan",
+                    _ => "sqrt",
                 };
                 Emitted {
-                    tokens,
+                    text: format!("{ct}.{f}()"),
                     prec: Prec::Atom,
                     depth: d + 1,
                 }
@@ -351,27 +371,21 @@ impl Context {
     }
 }
 
-fn symbol_tokens(ctx: &Context, id: Id, symbol: &dyn Fn(Symbol) -> TokenStream) -> TokenStream {
-    match ctx.node(id) {
-        Node::Sym(s) => symbol(*s),
-        _ => quote! { f64::NAN },
-    }
-}
-
 /// An `f64` literal; non-finite values become `f64::INFINITY` and friends.
-fn literal(v: f64) -> TokenStream {
+fn literal(v: f64) -> String {
     if v.is_nan() {
-        quote! { f64::NAN }
+        "f64::NAN".into()
     } else if v == f64::INFINITY {
-        quote! { f64::INFINITY }
+        "f64::INFINITY".into()
     } else if v == f64::NEG_INFINITY {
-        quote! { f64::NEG_INFINITY }
-    } else if v < 0.0 {
-        let l = Literal::f64_unsuffixed(-v);
-        quote! { -#l }
+        "f64::NEG_INFINITY".into()
     } else {
-        let l = Literal::f64_unsuffixed(v);
-        quote! { #l }
+        let s = format!("{v:?}");
+        if s.contains('.') || s.contains('e') {
+            s
+        } else {
+            format!("{s}.0")
+        }
     }
 }
 

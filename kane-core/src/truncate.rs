@@ -93,11 +93,7 @@ impl Context {
         }
         let (vars, limits) = orders.limits(self)?;
         let polys = self.to_polys(exprs, &vars, limits.clone())?;
-        let mut alg = crate::poly::PolyAlgebra {
-            ctx: self,
-            nvars: vars.len(),
-            limits,
-        };
+        let mut alg = crate::poly::PolyAlgebra { ctx: self, limits };
         Ok(polys.iter().map(|p| alg.to_expr(p, &vars)).collect())
     }
 }
