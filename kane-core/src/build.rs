@@ -1,9 +1,9 @@
 //! Canonical constructors: every expression is built through these.
 
-use smallvec::SmallVec;
-use std::rc::Rc;
 use crate::node::{Node, PRODUCT_SPLICE_LIMIT, SUM_SPLICE_LIMIT};
 use crate::{Context, Error, Id, Rational, Result};
+use smallvec::SmallVec;
+use std::rc::Rc;
 
 /// Accumulates the parts of a sum before canonicalisation.
 pub(crate) struct SumBuilder {
@@ -90,6 +90,7 @@ impl Context {
     }
 
     pub(crate) fn push_term(&mut self, b: &mut SumBuilder, id: Id, k: &Rational) {
+        let id = self.valid(id);
         if k.is_zero() {
             return;
         }
@@ -156,6 +157,7 @@ impl Context {
     }
 
     pub(crate) fn push_factor(&mut self, b: &mut MulBuilder, id: Id, e: i64) {
+        let id = self.valid(id);
         if e == 0 {
             return;
         }
@@ -190,9 +192,10 @@ impl Context {
             });
             b.factors.retain(|(_, e)| *e != 0);
             // sqrt(y)^e with |e| >= 2: pull out y^(e/2).
-            let needs_pull = b.factors.iter().any(|(f, e)| {
-                e.abs() >= 2 && matches!(self.nodes[f.index()].node, Node::Sqrt(_))
-            });
+            let needs_pull = b
+                .factors
+                .iter()
+                .any(|(f, e)| e.abs() >= 2 && matches!(self.nodes[f.index()].node, Node::Sqrt(_)));
             if !needs_pull {
                 break;
             }
@@ -262,7 +265,7 @@ impl Context {
         // A scaled sum is spliced whatever its size, so `-(x + y + ...)` is one flat sum
         // (the odd/even symmetry of sin, cos and tan relies on negation being exact).
         if k.is_one() {
-            return a;
+            return self.valid(a);
         }
         self.sum_flat(&[(a, k.clone())])
     }
@@ -278,7 +281,7 @@ impl Context {
                 continue;
             }
             count += 1;
-            only = id;
+            only = self.valid(id);
             self.push_term(&mut b, id, &one);
         }
         if count <= 1 {
@@ -293,7 +296,7 @@ impl Context {
             && let [(id, k)] = items
             && k.is_one()
         {
-            return *id;
+            return self.valid(*id);
         }
         let mut b = SumBuilder::new();
         b.constant = constant.clone();
@@ -322,7 +325,7 @@ impl Context {
         let items: Vec<Id> = items.into_iter().collect();
         match items[..] {
             [] => return self.one(),
-            [a] => return a,
+            [a] => return self.valid(a),
             [a, b] if a == self.one() => return b,
             [a, b] if b == self.one() => return a,
             [a, b] if a == self.zero() || b == self.zero() => return self.zero(),
@@ -381,7 +384,7 @@ impl Context {
 
     /// True when the expression has a leading minus sign in canonical form.
     pub fn is_negative_form(&self, a: Id) -> bool {
-        match &self.nodes[a.index()].node {
+        match self.node(a) {
             Node::Num(r) => r.is_negative(),
             Node::Mul { coeff, .. } => coeff.is_negative(),
             // The sign of what prints first: the constant, else the first term.
@@ -395,6 +398,7 @@ impl Context {
 
     /// `sin(a)`, with `sin(0) = 0` and `sin(-x) = -sin(x)`.
     pub fn sin(&mut self, a: Id) -> Id {
+        let a = self.valid(a);
         if self.is_zero(a) {
             return self.zero();
         }
@@ -408,6 +412,7 @@ impl Context {
 
     /// `cos(a)`, with `cos(0) = 1` and `cos(-x) = cos(x)`.
     pub fn cos(&mut self, a: Id) -> Id {
+        let a = self.valid(a);
         if self.is_zero(a) {
             return self.one();
         }
@@ -420,6 +425,7 @@ impl Context {
 
     /// `tan(a)`, with `tan(0) = 0` and `tan(-x) = -tan(x)`.
     pub fn tan(&mut self, a: Id) -> Id {
+        let a = self.valid(a);
         if self.is_zero(a) {
             return self.zero();
         }
@@ -433,6 +439,7 @@ impl Context {
 
     /// `sqrt(a)`: exact for squares of rationals, an error for negative numbers.
     pub fn sqrt(&mut self, a: Id) -> Result<Id> {
+        let a = self.valid(a);
         if let Node::Num(r) = &self.nodes[a.index()].node {
             if r.is_negative() {
                 return Err(Error::NegativeSqrt {

@@ -19,6 +19,9 @@ impl Id {
     }
 }
 
+/// Name of the reserved symbol that stands in for handles of another context.
+pub const FOREIGN: &str = "<foreign>";
+
 /// Longest order key kept per node (bytes).
 const KEY_LEN: usize = 22;
 
@@ -108,6 +111,8 @@ pub struct Context {
     derivative: FxHashMap<Symbol, Symbol>,
     zero: Id,
     one: Id,
+    /// Stands in for ids and symbols of another context (see [`Context::valid`]).
+    foreign: Id,
 }
 
 impl Default for Context {
@@ -128,10 +133,28 @@ impl Context {
             derivative: FxHashMap::default(),
             zero: Id(0),
             one: Id(0),
+            foreign: Id(0),
         };
         ctx.zero = ctx.intern(Node::Num(Rational::zero()));
         ctx.one = ctx.intern(Node::Num(Rational::one()));
+        // Symbol 0 is reserved: an id or symbol handle of another context that is out of
+        // range here reads as this symbol, which no evaluation binds (no panic, and the
+        // name says what happened).
+        let s = ctx.symbol(FOREIGN, Role::Parameter).unwrap_or(Symbol(0));
+        ctx.foreign = ctx.sym_nodes.get(s.index()).copied().unwrap_or(ctx.zero);
         ctx
+    }
+
+    /// `id` if it belongs to this arena, else the reserved `<foreign>` symbol. Every
+    /// infallible builder passes its operands through this, so a handle from another
+    /// context can never index out of bounds; fallible operations report
+    /// [`Error::ForeignHandle`] instead (see [`Context::check`]).
+    pub fn valid(&self, id: Id) -> Id {
+        if id.index() < self.nodes.len() {
+            id
+        } else {
+            self.foreign
+        }
     }
 
     /// Number of interned nodes.
@@ -149,7 +172,7 @@ impl Context {
     /// Ids are only made by a context; an id from another context may point anywhere
     /// (or past the end, which [`Context::check`] reports).
     pub fn node(&self, id: Id) -> &Node {
-        &self.nodes[id.index()].node
+        &self.nodes[self.valid(id).index()].node
     }
 
     /// Error unless `id` belongs to this arena.
@@ -355,6 +378,7 @@ impl Context {
     /// sum terms): by readable key, then structural hash.
     /// It depends only on the expressions, never on ids or on the order they were built.
     pub fn canonical_cmp(&self, a: Id, b: Id) -> Ordering {
+        let (a, b) = (self.valid(a), self.valid(b));
         if a == b {
             return Ordering::Equal;
         }
@@ -369,6 +393,7 @@ impl Context {
     /// terms, ...), then as [`Context::canonical_cmp`]. Like that order, it depends only
     /// on the expressions.
     pub fn term_cmp(&self, a: Id, b: Id) -> Ordering {
+        let (a, b) = (self.valid(a), self.valid(b));
         if a == b {
             return Ordering::Equal;
         }
@@ -412,7 +437,10 @@ impl Context {
 
     /// The expression of a symbol.
     pub fn sym(&self, s: Symbol) -> Id {
-        self.sym_nodes[s.index()]
+        self.sym_nodes
+            .get(s.index())
+            .copied()
+            .unwrap_or(self.foreign)
     }
 
     /// Error unless `s` belongs to this context.
@@ -428,22 +456,25 @@ impl Context {
 
     /// Name and role of a symbol.
     pub fn symbol_info(&self, s: Symbol) -> &SymbolInfo {
-        &self.symbols[s.index()]
+        self.symbols.get(s.index()).unwrap_or(&self.symbols[0])
     }
 
     /// Name of a symbol.
     pub fn name(&self, s: Symbol) -> &str {
-        &self.symbols[s.index()].name
+        &self.symbol_info(s).name
     }
 
-    /// All symbols in declaration order.
+    /// All declared symbols in declaration order (not the reserved `<foreign>`).
     pub fn symbols(&self) -> impl Iterator<Item = Symbol> + '_ {
-        (0..self.symbols.len() as u32).map(Symbol)
+        (1..self.symbols.len() as u32).map(Symbol)
     }
 
     /// The symbol for the time derivative of `s` (named `s'`), created on first use.
     /// Time-invariant symbols have none: their derivative is zero.
     pub fn derivative_symbol(&mut self, s: Symbol) -> Option<Symbol> {
+        if s.index() >= self.symbols.len() || s.index() == 0 {
+            return None;
+        }
         let role = self.symbols[s.index()].role;
         if !role.is_time_varying() || role == Role::Time {
             return None;
@@ -476,6 +507,7 @@ impl Context {
         let mut stack: Vec<Id> = Vec::new();
         let mut out = Vec::new();
         for &r in roots {
+            let r = self.valid(r);
             if seen.insert(r) {
                 stack.push(r);
             }
@@ -524,7 +556,7 @@ impl Context {
 
     /// The numeric value of a node that is a number.
     pub fn as_number(&self, id: Id) -> Option<&Rational> {
-        match &self.nodes[id.index()].node {
+        match self.node(id) {
             Node::Num(r) => Some(r),
             _ => None,
         }

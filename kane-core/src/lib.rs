@@ -49,7 +49,7 @@ mod symbol;
 mod truncate;
 
 pub use collect::Monomial;
-pub use context::{Context, Id};
+pub use context::{Context, FOREIGN, Id};
 pub use error::{Error, Result};
 pub use eval::Tape;
 pub use node::{Node, PRODUCT_SPLICE_LIMIT, SUM_SPLICE_LIMIT};

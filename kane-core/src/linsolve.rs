@@ -29,6 +29,20 @@ impl Context {
         b: &[Vec<Id>],
         names: Option<&[String]>,
     ) -> Result<Vec<Vec<Id>>> {
+        self.solve_linear_probed(a, b, names, &|_| None)
+    }
+
+    /// [`Context::solve_linear`] with pivots chosen by magnitude at a given point:
+    /// `probe(s)` overrides the pseudo-random probe value of `s`. Passing an operating
+    /// point (states at zero, say) picks pivots that do not vanish there, so the
+    /// solution can be expanded about it.
+    pub fn solve_linear_probed(
+        &mut self,
+        a: &[Vec<Id>],
+        b: &[Vec<Id>],
+        names: Option<&[String]>,
+        probe: &dyn Fn(Symbol) -> Option<f64>,
+    ) -> Result<Vec<Vec<Id>>> {
         let n = a.len();
         if b.len() != n || a.iter().any(|row| row.len() != n) {
             return Err(Error::ShapeMismatch {
@@ -55,7 +69,7 @@ impl Context {
         // Numerical shadow of A at the probe point.
         let flat: Vec<Id> = a.iter().flatten().copied().collect();
         let tape = self.compile(&flat)?;
-        let vals = tape.eval(&|s| Some(self.probe_value(s)))?;
+        let vals = tape.eval(&|s| probe(s).or_else(|| Some(self.probe_value(s))))?;
         let mut na: Vec<Vec<f64>> = vals.chunks(n.max(1)).map(<[f64]>::to_vec).collect();
         na.truncate(n);
         let scale = vals

@@ -1,7 +1,7 @@
 //! The node kinds of the expression DAG.
 
-use std::rc::Rc;
 use crate::{Id, Rational, Symbol};
+use std::rc::Rc;
 
 /// One interned node. Children are always older (smaller [`Id`]) than their parent.
 ///

@@ -121,7 +121,12 @@ impl PolyAlgebra<'_> {
 
     fn without_constant(&self, p: &Poly) -> Poly {
         Poly {
-            terms: p.terms.iter().filter(|(m, _)| !m.is_empty()).cloned().collect(),
+            terms: p
+                .terms
+                .iter()
+                .filter(|(m, _)| !m.is_empty())
+                .cloned()
+                .collect(),
         }
     }
 
@@ -138,8 +143,10 @@ impl PolyAlgebra<'_> {
             let c = if j == i + 1 && items[i].2.is_one() {
                 items[i].1
             } else {
-                let group: Vec<(Id, Rational)> =
-                    items[i..j].iter().map(|(_, c, k)| (*c, k.clone())).collect();
+                let group: Vec<(Id, Rational)> = items[i..j]
+                    .iter()
+                    .map(|(_, c, k)| (*c, k.clone()))
+                    .collect();
                 self.ctx.linear_combination(&Rational::zero(), &group)
             };
             if !self.ctx.is_zero(c) {

@@ -68,7 +68,9 @@ impl Context {
     fn print_linear(&self, terms: &[(Id, Id)], rest: Id, syn: Syntax) -> String {
         let mut out = String::new();
         let mul = if syn == Syntax::Text { "*" } else { " " };
+        let rest = self.valid(rest);
         for &(c, v) in terms {
+            let c = self.valid(c);
             if self.is_zero(c) {
                 continue;
             }
@@ -142,6 +144,7 @@ impl Context {
     }
 
     fn print(&self, id: Id, syn: Syntax, limit: usize) -> String {
+        let id = self.valid(id);
         let mut out = String::new();
         self.run(vec![Task::Node(id, 0)], syn, limit, &mut out);
         out

@@ -134,7 +134,11 @@ impl Rational {
 
     /// Absolute value.
     pub fn abs(&self) -> Self {
-        if self.is_negative() { self.neg() } else { self.clone() }
+        if self.is_negative() {
+            self.neg()
+        } else {
+            self.clone()
+        }
     }
 
     /// Sum.
@@ -143,7 +147,12 @@ impl Rational {
             (Repr::Small(0, _), _) => other.clone(),
             (_, Repr::Small(0, _)) => self.clone(),
             (Repr::Small(a, b), Repr::Small(c, d)) => {
-                let (a, b, c, d) = (i128::from(*a), i128::from(*b), i128::from(*c), i128::from(*d));
+                let (a, b, c, d) = (
+                    i128::from(*a),
+                    i128::from(*b),
+                    i128::from(*c),
+                    i128::from(*d),
+                );
                 if b == d {
                     Self::from_i128(a + c, b)
                 } else {
@@ -360,6 +369,9 @@ mod tests {
         assert_eq!(Rational::new(6, -4).unwrap(), Rational::new(-3, 2).unwrap());
         assert!(Rational::new(-3, 2).unwrap() < Rational::new(-4, 3).unwrap());
         assert_eq!(Rational::binom_half(2), Rational::new(-1, 8).unwrap());
-        assert_eq!(Rational::from_int(i64::MIN).recip().unwrap().to_f64(), -1.0 / 9.223372036854775808e18);
+        assert_eq!(
+            Rational::from_int(i64::MIN).recip().unwrap().to_f64(),
+            -1.0 / 9.223372036854775808e18
+        );
     }
 }

@@ -228,7 +228,11 @@ impl Emitter<'_> {
     /// A child as an operand that needs at least `need`, with its inline depth.
     fn child(&mut self, c: Id, need: Prec) -> (String, u32) {
         let (t, p, d) = if let Some(v) = self.constant.get(&c) {
-            let p = if *v < 0.0 || !v.is_finite() { Prec::Prod } else { Prec::Atom };
+            let p = if *v < 0.0 || !v.is_finite() {
+                Prec::Prod
+            } else {
+                Prec::Atom
+            };
             (literal(*v), p, 0)
         } else if let Some(n) = self.names.get(&c) {
             (n.clone(), Prec::Atom, 0)
@@ -237,7 +241,11 @@ impl Emitter<'_> {
         } else {
             (self.sym(c), Prec::Atom, 0)
         };
-        if p < need { (format!("({t})"), d) } else { (t, d) }
+        if p < need {
+            (format!("({t})"), d)
+        } else {
+            (t, d)
+        }
     }
 
     fn node(&mut self, id: Id) -> Emitted {
@@ -296,7 +304,11 @@ impl Emitter<'_> {
                 }
                 for (b, e) in factors.iter() {
                     let p = e.unsigned_abs();
-                    let need = if p == 1 && *e > 0 { Prec::Prod } else { Prec::Atom };
+                    let need = if p == 1 && *e > 0 {
+                        Prec::Prod
+                    } else {
+                        Prec::Atom
+                    };
                     let (ct, d) = self.child(*b, need);
                     depth = depth.max(d);
                     let tok = if p == 1 {
