@@ -52,10 +52,9 @@ fn report(name: &str, b: &mut Built) {
     let before = b.cx.len();
     let d = b.cx.diff(b.root, b.x).unwrap();
     let after_diff = b.cx.len();
-    let t = b
-        .cx
-        .truncate(b.root, &Orders::new().group("x", 1, &[b.x]))
-        .unwrap();
+    let t =
+        b.cx.truncate(b.root, &Orders::new().group("x", 1, &[b.x]))
+            .unwrap();
     let after_trunc = b.cx.len();
     let code = b.cx.to_rust_source(&[b.root], &|_| "v".into()).unwrap();
     eprintln!(
@@ -71,8 +70,8 @@ fn report(name: &str, b: &mut Built) {
 }
 
 fn engine(c: &mut Criterion) {
-    let shapes: [(&str, fn(usize) -> Built, usize); 2] =
-        [("wide", build_wide, 25_000), ("deep", build_deep, 50_000)];
+    type Shape = (&'static str, fn(usize) -> Built, usize);
+    let shapes: [Shape; 2] = [("wide", build_wide, 25_000), ("deep", build_deep, 50_000)];
     for (name, build, size) in shapes {
         let mut b = build(size);
         report(name, &mut b);
@@ -99,7 +98,13 @@ fn engine(c: &mut Criterion) {
         g.bench_function("rust_cse", |bench| {
             bench.iter(|| {
                 let code = b.cx.to_rust_source(&[b.root], &|_| "v".into()).unwrap();
-                black_box(code.bindings.to_string().len())
+                black_box(code.bindings.len())
+            })
+        });
+        g.bench_function("rust_tokens", |bench| {
+            bench.iter(|| {
+                let code = b.cx.to_rust(&[b.root], &|_| quote! { v }).unwrap();
+                black_box(code.temporaries)
             })
         });
         g.finish();

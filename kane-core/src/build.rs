@@ -8,7 +8,7 @@ use std::rc::Rc;
 /// Accumulates the parts of a sum before canonicalisation.
 pub(crate) struct SumBuilder {
     constant: Rational,
-    terms: Vec<(Id, Rational)>,
+    terms: SmallVec<[(Id, Rational); 8]>,
     /// Splice sums of any size (used by `expand`, which wants flat results).
     flat: bool,
 }
@@ -16,7 +16,7 @@ pub(crate) struct SumBuilder {
 /// Accumulates the parts of a product before canonicalisation.
 pub(crate) struct MulBuilder {
     coeff: Rational,
-    factors: Vec<(Id, i64)>,
+    factors: SmallVec<[(Id, i64); 8]>,
     /// A zero base raised to a negative power was met.
     zero_division: Option<Id>,
 }
@@ -25,7 +25,7 @@ impl SumBuilder {
     pub(crate) fn new() -> Self {
         SumBuilder {
             constant: Rational::zero(),
-            terms: Vec::new(),
+            terms: SmallVec::new(),
             flat: false,
         }
     }
@@ -49,7 +49,7 @@ impl MulBuilder {
     pub(crate) fn new() -> Self {
         MulBuilder {
             coeff: Rational::one(),
-            factors: Vec::new(),
+            factors: SmallVec::new(),
             zero_division: None,
         }
     }
@@ -322,7 +322,7 @@ impl Context {
 
     /// The product of any number of expressions.
     pub fn product(&mut self, items: impl IntoIterator<Item = Id>) -> Id {
-        let items: Vec<Id> = items.into_iter().collect();
+        let items: SmallVec<[Id; 8]> = items.into_iter().collect();
         match items[..] {
             [] => return self.one(),
             [a] => return self.valid(a),

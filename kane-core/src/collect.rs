@@ -19,7 +19,7 @@ impl Context {
         }
         let var_ids: Vec<Id> = vars.iter().map(|s| self.sym(*s)).collect();
         let poly = self
-            .to_polys(&[expr], &var_ids, Limits::exact(vars.len()))?
+            .polys_of(&[expr], &var_ids, Limits::exact(vars.len()))?
             .pop()
             .unwrap_or_default();
         let mut out: Vec<Monomial> = poly

@@ -20,6 +20,21 @@ impl Context {
         for &e in exprs {
             self.check(e)?;
         }
+        // One pass distributes everything it sees; simplification inside a pass can
+        // uncover new products of sums (`sqrt(s)^2 = s`), so repeat to a fixed point.
+        // Each further pass removes square roots, so a few passes always suffice.
+        let mut current = self.expand_pass(exprs)?;
+        for _ in 0..16 {
+            let next = self.expand_pass(&current)?;
+            if next == current {
+                break;
+            }
+            current = next;
+        }
+        Ok(current)
+    }
+
+    fn expand_pass(&mut self, exprs: &[Id]) -> Result<Vec<Id>> {
         let order = self.topo_order(exprs);
         let mut done: FxHashMap<Id, Id> = FxHashMap::default();
         for id in order {

@@ -111,10 +111,11 @@ impl Context {
                         na[i][j] -= nf * na[row][j];
                     }
                 }
-                for j in 0..m {
-                    if !self.is_zero(b[row][j]) {
-                        let t = self.mul(f, b[row][j]);
-                        b[i][j] = self.sub(b[i][j], t);
+                let pivot_rhs = b[row].clone();
+                for (bij, &brj) in b[i].iter_mut().zip(&pivot_rhs) {
+                    if !self.is_zero(brj) {
+                        let t = self.mul(f, brj);
+                        *bij = self.sub(*bij, t);
                     }
                 }
                 a[i][k] = self.zero();

@@ -59,7 +59,8 @@ pub const PRODUCT_SPLICE_LIMIT: usize = 12;
 impl Node {
     /// Children of the node, in order.
     pub fn children(&self) -> impl Iterator<Item = Id> + '_ {
-        let (slice_a, slice_b, one): (&[(Id, Rational)], &[(Id, i32)], Option<Id>) = match self {
+        type Parts<'a> = (&'a [(Id, Rational)], &'a [(Id, i32)], Option<Id>);
+        let (slice_a, slice_b, one): Parts<'_> = match self {
             Node::Num(_) | Node::Sym(_) => (&[], &[], None),
             Node::Add { terms, .. } => (terms, &[], None),
             Node::Mul { factors, .. } => (&[], factors, None),

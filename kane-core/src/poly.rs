@@ -12,6 +12,12 @@ use std::rc::Rc;
 /// monomial is the constant one. Stored inline for up to two variables.
 pub(crate) type Mono = SmallVec<[(u16, u16); 2]>;
 
+/// Terms of a polynomial, inline for up to two.
+pub(crate) type Terms = SmallVec<[(Mono, Id); 2]>;
+
+/// Triples gathered before summing by monomial.
+type Items = SmallVec<[(Mono, Id, Rational); 4]>;
+
 /// Degree limits: each variable belongs to one group; each group has a maximum degree.
 #[derive(Clone, Debug)]
 pub(crate) struct Limits {
@@ -79,7 +85,7 @@ fn mono_mul(a: &Mono, b: &Mono) -> Mono {
 /// A polynomial: (monomial, coefficient) sorted by monomial, no zero coefficients.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Poly {
-    pub(crate) terms: Vec<(Mono, Id)>,
+    pub(crate) terms: Terms,
 }
 
 impl Poly {
@@ -131,7 +137,7 @@ impl PolyAlgebra<'_> {
     }
 
     /// Group `(monomial, coefficient, factor)` triples by monomial and sum each group.
-    fn gather(&mut self, mut items: Vec<(Mono, Id, Rational)>) -> Poly {
+    fn gather(&mut self, mut items: Items) -> Poly {
         items.sort_by(|a, b| a.0.cmp(&b.0));
         let mut out = Poly::default();
         let mut i = 0;
@@ -143,7 +149,7 @@ impl PolyAlgebra<'_> {
             let c = if j == i + 1 && items[i].2.is_one() {
                 items[i].1
             } else {
-                let group: Vec<(Id, Rational)> = items[i..j]
+                let group: SmallVec<[(Id, Rational); 4]> = items[i..j]
                     .iter()
                     .map(|(_, c, k)| (*c, k.clone()))
                     .collect();
@@ -172,7 +178,7 @@ impl PolyAlgebra<'_> {
     }
 
     pub(crate) fn mul(&mut self, a: &Poly, b: &Poly) -> Poly {
-        let mut items = Vec::with_capacity(a.terms.len() * b.terms.len());
+        let mut items = Items::with_capacity(a.terms.len() * b.terms.len());
         for (ma, ca) in &a.terms {
             for (mb, cb) in &b.terms {
                 let m = mono_mul(ma, mb);
@@ -240,7 +246,7 @@ impl PolyAlgebra<'_> {
 
     /// `c_0 + sum_k c_k h^k` from precomputed powers, with `coeffs(k)` giving `c_k`.
     fn series(&mut self, powers: &[Poly], coeffs: &mut dyn FnMut(&mut Context, u32) -> Id) -> Poly {
-        let mut items: Vec<(Mono, Id, Rational)> = Vec::new();
+        let mut items = Items::new();
         let c0 = coeffs(self.ctx, 0);
         if !self.ctx.is_zero(c0) {
             items.push((Mono::new(), c0, Rational::one()));
@@ -274,18 +280,21 @@ impl PolyAlgebra<'_> {
     }
 
     /// `1 / p` as a series about the constant part.
+    /// Only called for expressions that mention a variable: in exact mode that is not a
+    /// polynomial; truncated, it needs a non-zero constant part (the point of expansion
+    /// must not be a pole, even when the truncated argument vanishes entirely).
     pub(crate) fn inverse(&mut self, p: &Poly, what: Id) -> Result<Poly> {
+        self.need_truncation(what)?;
         let c0 = self.constant_of(p);
         let h = self.without_constant(p);
-        if h.terms.is_empty() {
-            let r = self.ctx.recip(c0)?;
-            return Ok(self.constant(r));
-        }
-        self.need_truncation(what)?;
         if self.ctx.is_zero(c0) {
             return Err(Error::NotAnalytic {
                 expr: self.ctx.to_text_short(what),
             });
+        }
+        if h.terms.is_empty() {
+            let r = self.ctx.recip(c0)?;
+            return Ok(self.constant(r));
         }
         let inv = self.ctx.recip(c0)?;
         let powers = self.powers(&h);
@@ -298,11 +307,9 @@ impl PolyAlgebra<'_> {
 
     /// sin, cos or tan of `p` as a series about the constant part.
     pub(crate) fn trig(&mut self, p: &Poly, kind: &Node, what: Id) -> Result<Poly> {
+        self.need_truncation(what)?;
         let c0 = self.constant_of(p);
         let h = self.without_constant(p);
-        if !h.terms.is_empty() {
-            self.need_truncation(what)?;
-        }
         // sin(c0 + h) = sin c0 cos h + cos c0 sin h
         let sin_c0 = self.ctx.sin(c0);
         let cos_c0 = self.ctx.cos(c0);
@@ -313,7 +320,7 @@ impl PolyAlgebra<'_> {
                 Node::Sin(_) => (sin_c0, cos_c0, Rational::one()),
                 _ => (cos_c0, sin_c0, Rational::from_int(-1)),
             };
-            let mut items = vec![(Mono::new(), c, Rational::one())];
+            let mut items: Items = smallvec::smallvec![(Mono::new(), c, Rational::one())];
             for (m, k) in &h.terms {
                 let v = self.ctx.mul(*k, d);
                 items.push((m.clone(), v, sign.clone()));
@@ -365,18 +372,20 @@ impl PolyAlgebra<'_> {
     }
 
     /// `sqrt(p)` as a series about the constant part.
+    /// Like [`PolyAlgebra::inverse`]: a branch point at a zero constant part is not
+    /// analytic, whatever the truncated argument looks like.
     pub(crate) fn sqrt(&mut self, p: &Poly, what: Id) -> Result<Poly> {
+        self.need_truncation(what)?;
         let c0 = self.constant_of(p);
         let h = self.without_constant(p);
-        let s0 = self.ctx.sqrt(c0)?;
-        if h.terms.is_empty() {
-            return Ok(self.constant(s0));
-        }
-        self.need_truncation(what)?;
         if self.ctx.is_zero(c0) {
             return Err(Error::NotAnalytic {
                 expr: self.ctx.to_text_short(what),
             });
+        }
+        let s0 = self.ctx.sqrt(c0)?;
+        if h.terms.is_empty() {
+            return Ok(self.constant(s0));
         }
         let inv = self.ctx.recip(c0)?;
         // sqrt(c0 + h) = sqrt(c0) * sum binom(1/2, k) (h / c0)^k
@@ -389,10 +398,10 @@ impl PolyAlgebra<'_> {
     }
 
     /// Back to an expression: `sum(c_m * prod(v_i ^ m_i))`.
-    pub(crate) fn to_expr(&mut self, p: &Poly, vars: &[Id]) -> Id {
+    pub(crate) fn expr_of(&mut self, p: &Poly, vars: &[Id]) -> Id {
         let mut parts = Vec::with_capacity(p.terms.len());
         for (m, c) in &p.terms {
-            let mut items: Vec<(Id, i64)> = vec![(*c, 1)];
+            let mut items: SmallVec<[(Id, i64); 4]> = smallvec::smallvec![(*c, 1)];
             items.extend(m.iter().map(|&(v, e)| (vars[usize::from(v)], i64::from(e))));
             // Positive powers only: cannot divide by zero.
             let t = self.ctx.power_product(&items).unwrap_or(*c);
@@ -404,7 +413,7 @@ impl PolyAlgebra<'_> {
 
 impl Context {
     /// Convert expressions to polynomials in `vars` (symbol nodes), truncated by `limits`.
-    pub(crate) fn to_polys(
+    pub(crate) fn polys_of(
         &mut self,
         exprs: &[Id],
         vars: &[Id],
@@ -425,7 +434,8 @@ impl Context {
             depends.insert(id, dep);
         }
         let mut alg = PolyAlgebra { ctx: self, limits };
-        let mut polys: FxHashMap<Id, Rc<Poly>> = FxHashMap::default();
+        let mut polys: FxHashMap<Id, Rc<Poly>> =
+            FxHashMap::with_capacity_and_hasher(order.len(), Default::default());
         for &id in &order {
             if !depends[&id] {
                 continue;
@@ -441,7 +451,7 @@ impl Context {
                 Node::Num(_) => continue,
                 Node::Sym(_) => alg.var(var_index[&id]),
                 Node::Add { constant, terms } => {
-                    let mut items: Vec<(Mono, Id, Rational)> = Vec::new();
+                    let mut items = Items::new();
                     if !constant.is_zero() {
                         let one = alg.ctx.one();
                         items.push((Mono::new(), one, constant.clone()));
@@ -455,7 +465,7 @@ impl Context {
                 Node::Mul { coeff, factors } => {
                     let mut acc: Option<Poly> = None;
                     // Constant factors (and the coefficient) multiply every coefficient.
-                    let mut consts: Vec<(Id, i64)> = Vec::new();
+                    let mut consts: SmallVec<[(Id, i64); 4]> = SmallVec::new();
                     if !coeff.is_one() {
                         consts.push((alg.ctx.num(coeff.clone()), 1));
                     }

@@ -371,7 +371,7 @@ mod tests {
         assert_eq!(Rational::binom_half(2), Rational::new(-1, 8).unwrap());
         assert_eq!(
             Rational::from_int(i64::MIN).recip().unwrap().to_f64(),
-            -1.0 / 9.223372036854775808e18
+            -1.0 / 2f64.powi(63)
         );
     }
 }

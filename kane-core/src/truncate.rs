@@ -92,8 +92,8 @@ impl Context {
             self.check(e)?;
         }
         let (vars, limits) = orders.limits(self)?;
-        let polys = self.to_polys(exprs, &vars, limits.clone())?;
+        let polys = self.polys_of(exprs, &vars, limits.clone())?;
         let mut alg = crate::poly::PolyAlgebra { ctx: self, limits };
-        Ok(polys.iter().map(|p| alg.to_expr(p, &vars)).collect())
+        Ok(polys.iter().map(|p| alg.expr_of(p, &vars)).collect())
     }
 }

@@ -104,9 +104,7 @@ fn wide_sum_goes_through_every_operation() {
     assert!(!cx.free_symbols(&[s]).contains(&xs));
 
     // First order in x keeps exactly the terms with x^1: every third one.
-    let t = cx
-        .truncate(e, &Orders::new().group("x", 1, &[xs]))
-        .unwrap();
+    let t = cx.truncate(e, &Orders::new().group("x", 1, &[xs])).unwrap();
     let c1 = cx.coefficient(t, xs, 1).unwrap();
     assert_eq!(cx.dag_size(&[c1]), 1 + N.div_ceil(3));
     assert_eq!(cx.coefficient(t, xs, 2).unwrap(), cx.zero());
