@@ -77,7 +77,8 @@ fn engine(c: &mut Criterion) {
         report(name, &mut b);
         let mut g = c.benchmark_group(name);
         g.sample_size(10);
-        g.bench_function("build", |bench| bench.iter(|| black_box(build(size).root)));
+        // The context is dropped outside the timed region: this measures building.
+        g.bench_function("build", |bench| bench.iter_with_large_drop(|| build(size)));
         g.bench_function("diff", |bench| {
             bench.iter_batched_ref(
                 || build(size),

@@ -5,6 +5,7 @@ use crate::node::Node;
 use crate::symbol::{Role, Symbol, SymbolInfo};
 use crate::{Error, Rational, Result};
 use rustc_hash::FxHashMap;
+use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::collections::HashMap;
 
@@ -113,6 +114,8 @@ pub struct Context {
     one: Id,
     /// Stands in for ids and symbols of another context (see [`Context::valid`]).
     foreign: Id,
+    /// Scratch "visited" bits for `topo_order`, one per node, all clear between calls.
+    visited: RefCell<Vec<u64>>,
 }
 
 impl Default for Context {
@@ -134,6 +137,7 @@ impl Context {
             zero: Id(0),
             one: Id(0),
             foreign: Id(0),
+            visited: RefCell::new(Vec::new()),
         };
         ctx.zero = ctx.intern(Node::Num(Rational::zero()));
         ctx.one = ctx.intern(Node::Num(Rational::one()));
@@ -503,12 +507,29 @@ impl Context {
     /// Like [`Context::topo_order`], but does not descend below nodes where `stop` holds
     /// (they are still listed).
     pub(crate) fn topo_order_until(&self, roots: &[Id], stop: impl Fn(Id) -> bool) -> Vec<Id> {
-        let mut seen = rustc_hash::FxHashSet::default();
+        // The scratch bits are borrowed for this call only (nothing below re-enters);
+        // should a borrow ever fail, a local bit set is used instead.
+        let mut local = Vec::new();
+        let mut shared = self.visited.try_borrow_mut();
+        let bits: &mut Vec<u64> = match shared.as_mut() {
+            Ok(b) => b,
+            Err(_) => &mut local,
+        };
+        let words = self.nodes.len().div_ceil(64);
+        if bits.len() < words {
+            bits.resize(words, 0);
+        }
+        let mut seen = |id: Id| -> bool {
+            let (w, b) = (id.index() / 64, id.index() % 64);
+            let was = bits[w] >> b & 1 == 1;
+            bits[w] |= 1 << b;
+            !was
+        };
         let mut stack: Vec<Id> = Vec::new();
         let mut out = Vec::new();
         for &r in roots {
             let r = self.valid(r);
-            if seen.insert(r) {
+            if seen(r) {
                 stack.push(r);
             }
         }
@@ -518,10 +539,13 @@ impl Context {
                 continue;
             }
             for c in self.nodes[id.index()].node.children() {
-                if seen.insert(c) {
+                if seen(c) {
                     stack.push(c);
                 }
             }
+        }
+        for id in &out {
+            bits[id.index() / 64] = 0;
         }
         out.sort_unstable();
         out

@@ -422,22 +422,18 @@ impl Context {
         let var_index: FxHashMap<Id, usize> =
             vars.iter().enumerate().map(|(i, v)| (*v, i)).collect();
         let order = self.topo_order(exprs);
-        // Which nodes mention a variable at all: the others are constants.
-        let mut depends: FxHashMap<Id, bool> =
-            FxHashMap::with_capacity_and_hasher(order.len(), Default::default());
-        for &id in &order {
-            let dep = var_index.contains_key(&id)
-                || self.nodes[id.index()]
-                    .node
-                    .children()
-                    .any(|c| depends.get(&c).copied().unwrap_or(false));
-            depends.insert(id, dep);
-        }
         let mut alg = PolyAlgebra { ctx: self, limits };
+        // Only nodes that mention a variable get a polynomial (possibly zero after
+        // truncation); a node without one is a constant coefficient.
         let mut polys: FxHashMap<Id, Rc<Poly>> =
             FxHashMap::with_capacity_and_hasher(order.len(), Default::default());
         for &id in &order {
-            if !depends[&id] {
+            let depends = var_index.contains_key(&id)
+                || alg.ctx.nodes[id.index()]
+                    .node
+                    .children()
+                    .any(|c| polys.contains_key(&c));
+            if !depends {
                 continue;
             }
             let node = alg.ctx.nodes[id.index()].node.clone();
@@ -470,7 +466,7 @@ impl Context {
                         consts.push((alg.ctx.num(coeff.clone()), 1));
                     }
                     for (b, e) in factors.iter() {
-                        if !depends[b] {
+                        if !polys.contains_key(b) {
                             consts.push((*b, i64::from(*e)));
                             continue;
                         }
