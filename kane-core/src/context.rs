@@ -5,9 +5,10 @@ use crate::node::Node;
 use crate::symbol::{Role, Symbol, SymbolInfo};
 use crate::{Error, Rational, Result};
 use rustc_hash::FxHashMap;
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::cmp::Ordering;
 use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 
 /// Handle of an interned expression. Equal expressions (in canonical form) share one id.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
@@ -53,6 +54,21 @@ impl Key {
         self.bytes[at..at + n].copy_from_slice(&part[..n]);
         self.len += n as u8;
         n == part.len()
+    }
+
+    /// Append as much of another key as fits; false once full. Same as `push` of its
+    /// bytes, but copies a fixed-size block (no call to `memcpy` on the interning path).
+    fn push_key(&mut self, other: &Key) -> bool {
+        let at = usize::from(self.len);
+        let n = usize::from(other.len).min(KEY_LEN - at);
+        let mut buf = [0u8; 2 * KEY_LEN];
+        buf[..KEY_LEN].copy_from_slice(&self.bytes);
+        buf[at..at + KEY_LEN].copy_from_slice(&other.bytes);
+        // Past `other`'s length its bytes are zero, so the bytes past the new length stay
+        // zero, as `push` leaves them (the derived equality compares all of them).
+        self.bytes.copy_from_slice(&buf[..KEY_LEN]);
+        self.len += n as u8;
+        n == usize::from(other.len)
     }
 
     fn push_int(&mut self, v: i64) -> bool {
@@ -105,7 +121,10 @@ pub(crate) struct NodeData {
 /// stack, and memoise per node, so shared subexpressions are visited once.
 pub struct Context {
     pub(crate) nodes: Vec<NodeData>,
-    table: HashMap<u128, Id, BuildPassThrough>,
+    /// Hash-consing table: the low 64 bits of a node's (salted) structural hash to its id.
+    /// Equal keys of different nodes are told apart by comparing nodes and probing on
+    /// with the next salt (see [`Context::find_or_insert`]).
+    table: HashMap<u64, Id, BuildPassThrough>,
     symbols: Vec<SymbolInfo>,
     sym_nodes: Vec<Id>,
     by_name: FxHashMap<String, Symbol>,
@@ -116,6 +135,9 @@ pub struct Context {
     foreign: Id,
     /// Scratch "visited" bits for `topo_order`, one per node, all clear between calls.
     visited: RefCell<Vec<u64>>,
+    /// Scratch `id -> slot` index lent to one [`crate::memo::IdMap`] at a time, all zero
+    /// while it is here.
+    pub(crate) id_index: Cell<Vec<u32>>,
 }
 
 impl Default for Context {
@@ -138,6 +160,7 @@ impl Context {
             one: Id(0),
             foreign: Id(0),
             visited: RefCell::new(Vec::new()),
+            id_index: Cell::new(Vec::new()),
         };
         ctx.zero = ctx.intern(Node::Num(Rational::zero()));
         ctx.one = ctx.intern(Node::Num(Rational::one()));
@@ -209,20 +232,15 @@ impl Context {
             k.hash_into(&mut h);
         }
         let hash = h.finish128();
-        let found = self.find(hash, |n| {
-            matches!(n, Node::Add { constant: c, terms: ts } if *c == constant && ts[..] == *terms)
-        });
-        match found {
-            Ok(id) => id,
-            Err(slot) => self.insert_new(
-                Node::Add {
-                    constant,
-                    terms: terms.into(),
-                },
-                hash,
-                slot,
-            ),
-        }
+        self.find_or_insert(
+            hash,
+            constant,
+            |constant, n| matches!(n, Node::Add { constant: c, terms: ts } if c == constant && ts[..] == *terms),
+            |constant| Node::Add {
+                constant,
+                terms: terms.into(),
+            },
+        )
     }
 
     /// Intern a product given by borrowed parts; allocates only for a new node.
@@ -234,37 +252,45 @@ impl Context {
             h.word(*e as i64 as u64);
         }
         let hash = h.finish128();
-        let found = self.find(hash, |n| {
-            matches!(n, Node::Mul { coeff: c, factors: fs } if *c == coeff && fs[..] == *factors)
-        });
-        match found {
-            Ok(id) => id,
-            Err(slot) => self.insert_new(
-                Node::Mul {
-                    coeff,
-                    factors: factors.into(),
-                },
-                hash,
-                slot,
-            ),
-        }
+        self.find_or_insert(
+            hash,
+            coeff,
+            |coeff, n| matches!(n, Node::Mul { coeff: c, factors: fs } if c == coeff && fs[..] == *factors),
+            |coeff| Node::Mul {
+                coeff,
+                factors: factors.into(),
+            },
+        )
     }
 
-    /// The existing node with this hash that `same` accepts, or the free table slot.
-    fn find(&self, hash: u128, same: impl Fn(&Node) -> bool) -> std::result::Result<Id, u128> {
+    /// The existing node with this structural hash that `same(parts, node)` accepts, or
+    /// else a new node `make(parts)` (which `same` must accept). One table probe per salt
+    /// tried; nothing is allocated when the node exists.
+    fn find_or_insert<P>(
+        &mut self,
+        hash: u128,
+        parts: P,
+        same: impl Fn(&P, &Node) -> bool,
+        make: impl FnOnce(P) -> Node,
+    ) -> Id {
         let mut salt = 0u64;
-        loop {
-            let slot = salted(hash, salt);
-            match self.table.get(&slot) {
-                None => return Err(slot),
-                Some(&id) if same(&self.nodes[id.index()].node) => return Ok(id),
-                Some(_) => salt += 1,
+        let id = loop {
+            match self.table.entry(salted(hash, salt) as u64) {
+                Entry::Occupied(o) => {
+                    let id = *o.get();
+                    if same(&parts, &self.nodes[id.index()].node) {
+                        return id;
+                    }
+                    salt += 1;
+                }
+                Entry::Vacant(v) => {
+                    let id = Id(self.nodes.len() as u32);
+                    v.insert(id);
+                    break id;
+                }
             }
-        }
-    }
-
-    fn insert_new(&mut self, node: Node, hash: u128, slot: u128) -> Id {
-        let id = Id(self.nodes.len() as u32);
+        };
+        let node = make(parts);
         let key = self.make_key(&node);
         let degree = self.degree_of(&node);
         self.nodes.push(NodeData {
@@ -273,16 +299,12 @@ impl Context {
             key,
             degree,
         });
-        self.table.insert(slot, id);
         id
     }
 
     pub(crate) fn intern(&mut self, node: Node) -> Id {
         let hash = self.structural_hash(&node);
-        match self.find(hash, |n| *n == node) {
-            Ok(id) => id,
-            Err(slot) => self.insert_new(node, hash, slot),
-        }
+        self.find_or_insert(hash, node, |node, n| n == node, |node| node)
     }
 
     fn structural_hash(&self, node: &Node) -> u128 {
@@ -348,14 +370,14 @@ impl Context {
                 // Sums sort after symbols and functions among the factors of a product.
                 k.push(b"~(");
                 for (i, (t, _)) in terms.iter().enumerate() {
-                    if (i > 0 && !k.push(b"+")) || !k.push(self.nodes[t.index()].key.as_bytes()) {
+                    if (i > 0 && !k.push(b"+")) || !k.push_key(&self.nodes[t.index()].key) {
                         break;
                     }
                 }
             }
             Node::Mul { factors, .. } => {
                 for (i, (b, e)) in factors.iter().enumerate() {
-                    if (i > 0 && !k.push(b"*")) || !k.push(self.nodes[b.index()].key.as_bytes()) {
+                    if (i > 0 && !k.push(b"*")) || !k.push_key(&self.nodes[b.index()].key) {
                         break;
                     }
                     if *e != 1 && !(k.push(b"^") && k.push_int(i64::from(*e))) {
@@ -371,7 +393,7 @@ impl Context {
                     _ => b"sqrt(",
                 };
                 if k.push(f) {
-                    k.push(self.nodes[a.index()].key.as_bytes());
+                    k.push_key(&self.nodes[a.index()].key);
                 }
             }
         }

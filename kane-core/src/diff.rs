@@ -1,10 +1,12 @@
 //! Partial and total time derivatives (forward mode over the DAG).
 
 use crate::build::MulBuilder;
+use crate::memo::IdMap;
 use crate::node::Node;
 use crate::symbol::Role;
 use crate::{Context, Id, Rational, Result, Symbol};
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 
 impl Context {
     /// Partial derivative of `expr` with respect to the symbol `s`.
@@ -75,7 +77,7 @@ impl Context {
             self.check(e)?;
         }
         let order = self.topo_order(exprs);
-        let mut d: FxHashMap<Id, Id> = FxHashMap::default();
+        let mut d: IdMap<Id> = self.id_map(order.len());
         for id in order {
             let node = self.nodes[id.index()].node.clone();
             let r = match node {
@@ -85,9 +87,9 @@ impl Context {
                     None => continue,
                 },
                 Node::Add { terms, .. } => {
-                    let parts: Vec<(Id, Rational)> = terms
+                    let parts: SmallVec<[(Id, Rational); 8]> = terms
                         .iter()
-                        .filter_map(|(t, k)| d.get(t).map(|dt| (*dt, k.clone())))
+                        .filter_map(|(t, k)| d.get(*t).map(|dt| (*dt, k.clone())))
                         .collect();
                     if parts.is_empty() {
                         continue;
@@ -95,9 +97,9 @@ impl Context {
                     self.linear_combination(&Rational::zero(), &parts)
                 }
                 Node::Mul { coeff, factors } => {
-                    let mut parts = Vec::new();
+                    let mut parts: SmallVec<[Id; 8]> = SmallVec::new();
                     for (i, (b, e)) in factors.iter().enumerate() {
-                        let Some(&db) = d.get(b) else { continue };
+                        let Some(&db) = d.get(*b) else { continue };
                         let mut m =
                             MulBuilder::with_coeff(coeff.mul(&Rational::from_int(i64::from(*e))));
                         for (j, (bj, ej)) in factors.iter().enumerate() {
@@ -117,25 +119,25 @@ impl Context {
                     self.sum(parts)
                 }
                 Node::Sin(a) => {
-                    let Some(&da) = d.get(&a) else { continue };
+                    let Some(&da) = d.get(a) else { continue };
                     let c = self.cos(a);
                     self.mul(c, da)
                 }
                 Node::Cos(a) => {
-                    let Some(&da) = d.get(&a) else { continue };
+                    let Some(&da) = d.get(a) else { continue };
                     let s = self.sin(a);
                     let m = self.mul(s, da);
                     self.neg(m)
                 }
                 Node::Tan(a) => {
-                    let Some(&da) = d.get(&a) else { continue };
+                    let Some(&da) = d.get(a) else { continue };
                     let t2 = self.pow(id, 2)?;
                     let one = self.one();
                     let sec2 = self.add(one, t2);
                     self.mul(sec2, da)
                 }
                 Node::Sqrt(a) => {
-                    let Some(&da) = d.get(&a) else { continue };
+                    let Some(&da) = d.get(a) else { continue };
                     let mut m = MulBuilder::with_coeff(Rational::half());
                     self.push_factor(&mut m, id, -1);
                     self.push_factor(&mut m, da, 1);
@@ -146,9 +148,11 @@ impl Context {
                 d.insert(id, r);
             }
         }
-        Ok(exprs
+        let out = exprs
             .iter()
-            .map(|e| d.get(e).copied().unwrap_or(self.zero()))
-            .collect())
+            .map(|e| d.get(*e).copied().unwrap_or(self.zero()))
+            .collect();
+        self.release(d);
+        Ok(out)
     }
 }

@@ -59,7 +59,7 @@ impl StructHasher {
     }
 }
 
-/// A pass-through hasher for maps keyed by already well-mixed 128-bit hashes.
+/// A pass-through hasher for maps keyed by already well-mixed 64- or 128-bit hashes.
 #[derive(Default)]
 pub(crate) struct PassThrough(u64);
 
@@ -71,6 +71,9 @@ impl Hasher for PassThrough {
         for &b in bytes {
             self.0 = self.0.rotate_left(8) ^ u64::from(b);
         }
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.0 = i;
     }
     fn write_u128(&mut self, i: u128) {
         self.0 = (i as u64) ^ ((i >> 64) as u64);

@@ -38,6 +38,7 @@ mod eval;
 mod expand;
 mod hash;
 mod linsolve;
+mod memo;
 mod node;
 mod poly;
 mod print;

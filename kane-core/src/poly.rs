@@ -2,11 +2,12 @@
 //! in groups of variables. The one algebra behind coefficient extraction (exact) and
 //! truncation by order of small quantities (jets).
 
+use crate::memo::IdMap;
 use crate::node::Node;
 use crate::{Context, Error, Id, Rational, Result};
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
-use std::rc::Rc;
+use std::borrow::Cow;
 
 /// A monomial: (variable index, exponent > 0) pairs sorted by variable; the empty
 /// monomial is the constant one. Stored inline for up to two variables.
@@ -279,6 +280,46 @@ impl PolyAlgebra<'_> {
         }
     }
 
+    /// True when every product of two monomials of `terms` is beyond the limits, so the
+    /// square of their sum is zero whatever the coefficients.
+    fn square_truncates(&self, terms: &[(Mono, Id)]) -> bool {
+        terms.iter().enumerate().all(|(i, (a, _))| {
+            terms[i..]
+                .iter()
+                .all(|(b, _)| !self.limits.admits(&mono_mul(a, b)))
+        })
+    }
+
+    /// sin or cos of `c0 + h` when `h^2 = 0`, given `h`'s terms:
+    /// `sin(c0 + h) = sin c0 + cos c0 h`, `cos(c0 + h) = cos c0 - sin c0 h`.
+    fn trig_first_order(
+        &mut self,
+        h_terms: &[(Mono, Id)],
+        kind: &Node,
+        sin_c0: Id,
+        cos_c0: Id,
+    ) -> Poly {
+        let (c, d, negate) = match kind {
+            Node::Sin(_) => (sin_c0, cos_c0, false),
+            _ => (cos_c0, sin_c0, true),
+        };
+        // The monomials are distinct and sorted after the constant one, so this is what
+        // `gather` makes of them, without sorting or grouping.
+        let mut out = self.constant(c);
+        for (m, k) in h_terms {
+            let mut v = self.ctx.mul(*k, d);
+            if negate {
+                v = self
+                    .ctx
+                    .linear_combination(&Rational::zero(), &[(v, Rational::from_int(-1))]);
+            }
+            if !self.ctx.is_zero(v) {
+                out.terms.push((m.clone(), v));
+            }
+        }
+        out
+    }
+
     /// `1 / p` as a series about the constant part.
     /// Only called for expressions that mention a variable: in exact mode that is not a
     /// polynomial; truncated, it needs a non-zero constant part (the point of expansion
@@ -309,23 +350,19 @@ impl PolyAlgebra<'_> {
     pub(crate) fn trig(&mut self, p: &Poly, kind: &Node, what: Id) -> Result<Poly> {
         self.need_truncation(what)?;
         let c0 = self.constant_of(p);
-        let h = self.without_constant(p);
         // sin(c0 + h) = sin c0 cos h + cos c0 sin h
         let sin_c0 = self.ctx.sin(c0);
         let cos_c0 = self.ctx.cos(c0);
+        let linear = !matches!(kind, Node::Tan(_));
+        let h_terms = &p.terms[usize::from(p.constant_part().is_some())..];
+        if linear && !h_terms.is_empty() && self.square_truncates(h_terms) {
+            // The common case (first order), decided without computing h^2.
+            return Ok(self.trig_first_order(h_terms, kind, sin_c0, cos_c0));
+        }
+        let h = self.without_constant(p);
         let powers = self.powers(&h);
-        if powers.len() == 1 && !matches!(kind, Node::Tan(_)) {
-            // h^2 = 0: sin(c0 + h) = sin c0 + cos c0 h, cos(c0 + h) = cos c0 - sin c0 h.
-            let (c, d, sign) = match kind {
-                Node::Sin(_) => (sin_c0, cos_c0, Rational::one()),
-                _ => (cos_c0, sin_c0, Rational::from_int(-1)),
-            };
-            let mut items: Items = smallvec::smallvec![(Mono::new(), c, Rational::one())];
-            for (m, k) in &h.terms {
-                let v = self.ctx.mul(*k, d);
-                items.push((m.clone(), v, sign.clone()));
-            }
-            return Ok(self.gather(items));
+        if powers.len() == 1 && linear {
+            return Ok(self.trig_first_order(&h.terms, kind, sin_c0, cos_c0));
         }
         let even = self.series(&powers, &mut |ctx, k| {
             if k % 2 == 1 {
@@ -422,103 +459,118 @@ impl Context {
         let var_index: FxHashMap<Id, usize> =
             vars.iter().enumerate().map(|(i, v)| (*v, i)).collect();
         let order = self.topo_order(exprs);
-        let mut alg = PolyAlgebra { ctx: self, limits };
         // Only nodes that mention a variable get a polynomial (possibly zero after
         // truncation); a node without one is a constant coefficient.
-        let mut polys: FxHashMap<Id, Rc<Poly>> =
-            FxHashMap::with_capacity_and_hasher(order.len(), Default::default());
+        let mut polys: IdMap<Poly> = self.id_map(order.len());
+        let mut alg = PolyAlgebra { ctx: self, limits };
         for &id in &order {
-            let depends = var_index.contains_key(&id)
-                || alg.ctx.nodes[id.index()]
-                    .node
-                    .children()
-                    .any(|c| polys.contains_key(&c));
-            if !depends {
-                continue;
-            }
-            let node = alg.ctx.nodes[id.index()].node.clone();
-            let get = |polys: &FxHashMap<Id, Rc<Poly>>, alg: &PolyAlgebra, c: Id| -> Rc<Poly> {
-                polys
-                    .get(&c)
-                    .cloned()
-                    .unwrap_or_else(|| Rc::new(alg.constant(c)))
-            };
-            let p = match &node {
+            let node = &alg.ctx.nodes[id.index()].node;
+            let p = match node {
                 Node::Num(_) => continue,
-                Node::Sym(_) => alg.var(var_index[&id]),
+                Node::Sym(_) => match var_index.get(&id) {
+                    Some(&v) => alg.var(v),
+                    None => continue,
+                },
+                _ if !node.children().any(|c| polys.contains(c)) => continue,
                 Node::Add { constant, terms } => {
                     let mut items = Items::new();
                     if !constant.is_zero() {
-                        let one = alg.ctx.one();
-                        items.push((Mono::new(), one, constant.clone()));
+                        items.push((Mono::new(), alg.ctx.one(), constant.clone()));
                     }
                     for (t, k) in terms.iter() {
-                        let pt = get(&polys, &alg, *t);
-                        items.extend(pt.terms.iter().map(|(m, c)| (m.clone(), *c, k.clone())));
+                        match polys.get(*t) {
+                            Some(pt) => items
+                                .extend(pt.terms.iter().map(|(m, c)| (m.clone(), *c, k.clone()))),
+                            // A term is never a number, so its constant polynomial is itself.
+                            None => items.push((Mono::new(), *t, k.clone())),
+                        }
                     }
                     alg.gather(items)
                 }
                 Node::Mul { coeff, factors } => {
-                    let mut acc: Option<Poly> = None;
-                    // Constant factors (and the coefficient) multiply every coefficient.
-                    let mut consts: SmallVec<[(Id, i64); 4]> = SmallVec::new();
-                    if !coeff.is_one() {
-                        consts.push((alg.ctx.num(coeff.clone()), 1));
-                    }
-                    for (b, e) in factors.iter() {
-                        if !polys.contains_key(b) {
-                            consts.push((*b, i64::from(*e)));
-                            continue;
-                        }
-                        let pb = get(&polys, &alg, *b);
-                        let pe = if *e > 0 {
-                            alg.pow(&pb, *e as u32)
-                        } else {
-                            let inv = alg
-                                .inverse(&pb, *b)
-                                .map_err(|err| with_symbol(err, alg.ctx, *b, vars))?;
-                            alg.pow(&inv, e.unsigned_abs())
-                        };
-                        acc = Some(match acc {
-                            None => pe,
-                            Some(a) => alg.mul(&a, &pe),
-                        });
-                    }
-                    let mut acc = acc.unwrap_or_default();
-                    if !consts.is_empty() {
-                        let mut out = Poly::default();
-                        for (m, c) in &acc.terms {
-                            let mut items = consts.clone();
-                            items.push((*c, 1));
-                            let v = alg.ctx.power_product(&items)?;
-                            if !alg.ctx.is_zero(v) {
-                                out.terms.push((m.clone(), v));
-                            }
-                        }
-                        acc = out;
-                    }
-                    acc
+                    let (coeff, factors) = (coeff.clone(), factors.clone());
+                    alg.product_poly(&coeff, &factors, &polys, vars)?
                 }
                 Node::Sin(a) | Node::Cos(a) | Node::Tan(a) => {
-                    let pa = get(&polys, &alg, *a);
-                    alg.trig(&pa, &node, id)
+                    let kind = node.clone();
+                    let pa = polys.get(*a).cloned().unwrap_or_else(|| alg.constant(*a));
+                    alg.trig(&pa, &kind, id)
                         .map_err(|err| with_symbol(err, alg.ctx, id, vars))?
                 }
                 Node::Sqrt(a) => {
-                    let pa = get(&polys, &alg, *a);
+                    let a = *a;
+                    let pa = polys.get(a).cloned().unwrap_or_else(|| alg.constant(a));
                     alg.sqrt(&pa, id)
                         .map_err(|err| with_symbol(err, alg.ctx, id, vars))?
                 }
             };
-            polys.insert(id, Rc::new(p));
+            polys.insert(id, p);
         }
-        Ok(exprs
+        let out = exprs
             .iter()
-            .map(|e| match polys.get(e) {
-                Some(p) => (**p).clone(),
+            .map(|e| match polys.get(*e) {
+                Some(p) => p.clone(),
                 None => alg.constant(*e),
             })
-            .collect())
+            .collect();
+        self.release(polys);
+        Ok(out)
+    }
+}
+
+impl PolyAlgebra<'_> {
+    /// The polynomial of `coeff * prod(factor ^ e)`, given the polynomials of the
+    /// factors that mention a variable.
+    fn product_poly(
+        &mut self,
+        coeff: &Rational,
+        factors: &[(Id, i32)],
+        polys: &IdMap<Poly>,
+        vars: &[Id],
+    ) -> Result<Poly> {
+        let mut acc: Option<Cow<'_, Poly>> = None;
+        // Constant factors (and the coefficient) multiply every coefficient.
+        let mut consts: SmallVec<[(Id, i64); 4]> = SmallVec::new();
+        if !coeff.is_one() {
+            consts.push((self.ctx.num(coeff.clone()), 1));
+        }
+        for &(b, e) in factors {
+            let Some(pb) = polys.get(b) else {
+                consts.push((b, i64::from(e)));
+                continue;
+            };
+            let pe = if e == 1 {
+                Cow::Borrowed(pb)
+            } else if e > 0 {
+                Cow::Owned(self.pow(pb, e as u32))
+            } else {
+                let inv = self
+                    .inverse(pb, b)
+                    .map_err(|err| with_symbol(err, self.ctx, b, vars))?;
+                Cow::Owned(self.pow(&inv, e.unsigned_abs()))
+            };
+            acc = Some(match acc {
+                None => pe,
+                Some(a) => Cow::Owned(self.mul(&a, &pe)),
+            });
+        }
+        let Some(acc) = acc else {
+            return Ok(Poly::default());
+        };
+        if consts.is_empty() {
+            return Ok(acc.into_owned());
+        }
+        let mut out = Poly::default();
+        let mut items = consts.clone();
+        for (m, c) in &acc.terms {
+            items.truncate(consts.len());
+            items.push((*c, 1));
+            let v = self.ctx.power_product(&items)?;
+            if !self.ctx.is_zero(v) {
+                out.terms.push((m.clone(), v));
+            }
+        }
+        Ok(out)
     }
 }
 
