@@ -3,6 +3,7 @@
 use crate::node::{Node, PRODUCT_SPLICE_LIMIT, SUM_SPLICE_LIMIT};
 use crate::{Context, Error, Id, Rational, Result};
 use smallvec::SmallVec;
+use std::cmp::Ordering;
 use std::rc::Rc;
 
 /// Accumulates the parts of a sum before canonicalisation.
@@ -16,7 +17,8 @@ pub(crate) struct SumBuilder {
 /// Accumulates the parts of a product before canonicalisation.
 pub(crate) struct MulBuilder {
     coeff: Rational,
-    factors: SmallVec<[(Id, i64); 8]>,
+    /// Inline room for a spliced product of [`PRODUCT_SPLICE_LIMIT`] factors and a few more.
+    factors: SmallVec<[(Id, i64); 16]>,
     /// A zero base raised to a negative power was met.
     zero_division: Option<Id>,
 }
@@ -225,7 +227,7 @@ impl Context {
         if b.factors.is_empty() {
             return Ok(self.num(b.coeff));
         }
-        let mut factors: SmallVec<[(Id, i32); 8]> = SmallVec::with_capacity(b.factors.len());
+        let mut factors: SmallVec<[(Id, i32); 16]> = SmallVec::with_capacity(b.factors.len());
         for (f, e) in b.factors {
             match i32::try_from(e) {
                 Ok(e) => factors.push((f, e)),
@@ -331,6 +333,11 @@ impl Context {
             [a, b] if a == self.zero() || b == self.zero() => return self.zero(),
             _ => {}
         }
+        if let [a, b] = items[..]
+            && let Some(id) = self.mul_fast(a, b)
+        {
+            return id;
+        }
         let mut b = MulBuilder::new();
         for &id in &items {
             self.push_factor(&mut b, id, 1);
@@ -348,6 +355,43 @@ impl Context {
                     factors: factors.into(),
                 })
             }
+        }
+    }
+
+    /// `a * b` without the general builder when the result is a plain insertion: `b` a
+    /// base that is no number, product or square root (or the same with `a` and `b`
+    /// swapped), `a` the same kind of base or a product small enough to splice, and `b`
+    /// not already a factor. Then the canonical factors are `a`'s with `(b, 1)` inserted
+    /// in order, which is what `finish_product` would make of them. `None` otherwise.
+    fn mul_fast(&mut self, a: Id, b: Id) -> Option<Id> {
+        let (a, b) = (self.valid(a), self.valid(b));
+        let plain = |n: &Node| !matches!(n, Node::Num(_) | Node::Mul { .. } | Node::Sqrt(_));
+        let (a, b) = match (&self.nodes[a.index()].node, &self.nodes[b.index()].node) {
+            (_, nb) if plain(nb) => (a, b),
+            (na, _) if plain(na) => (b, a),
+            _ => return None,
+        };
+        match &self.nodes[a.index()].node {
+            Node::Mul { coeff, factors } if factors.len() <= PRODUCT_SPLICE_LIMIT => {
+                let pos = match factors.binary_search_by(|(f, _)| self.canonical_cmp(*f, b)) {
+                    Ok(_) => return None,
+                    Err(pos) => pos,
+                };
+                let (coeff, factors) = (coeff.clone(), factors.clone());
+                let mut fs: SmallVec<[(Id, i32); 16]> = SmallVec::with_capacity(factors.len() + 1);
+                fs.extend_from_slice(&factors[..pos]);
+                fs.push((b, 1));
+                fs.extend_from_slice(&factors[pos..]);
+                Some(self.intern_mul(coeff, &fs))
+            }
+            na if plain(na) && a != b => {
+                let fs = match self.canonical_cmp(a, b) {
+                    Ordering::Less => [(a, 1), (b, 1)],
+                    _ => [(b, 1), (a, 1)],
+                };
+                Some(self.intern_mul(Rational::one(), &fs))
+            }
+            _ => None,
         }
     }
 

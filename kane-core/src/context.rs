@@ -8,7 +8,6 @@ use rustc_hash::FxHashMap;
 use std::cell::{Cell, RefCell};
 use std::cmp::Ordering;
 use std::collections::HashMap;
-use std::collections::hash_map::Entry;
 
 /// Handle of an interned expression. Equal expressions (in canonical form) share one id.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
@@ -35,39 +34,44 @@ pub(crate) struct Key {
 }
 
 impl Key {
-    fn new() -> Self {
-        Key {
-            len: 0,
-            bytes: [0; KEY_LEN],
-        }
-    }
-
     fn as_bytes(&self) -> &[u8] {
         &self.bytes[..usize::from(self.len)]
     }
+}
+
+/// Builds a [`Key`] in a buffer with room for one more whole key past the end, so a
+/// child's key is copied as a fixed-size block. The buffer is only written until
+/// [`KeyWriter::finish`], which keeps the interning path free of loads that wait on
+/// narrower stores to the same bytes.
+struct KeyWriter {
+    /// Bytes `len..KEY_LEN` are always zero (a copied key's bytes past its length are).
+    buf: [u8; 2 * KEY_LEN],
+    len: usize,
+}
+
+impl KeyWriter {
+    fn new() -> Self {
+        KeyWriter {
+            buf: [0; 2 * KEY_LEN],
+            len: 0,
+        }
+    }
 
     /// Append as much of `part` as fits; false once full.
+    #[inline]
     fn push(&mut self, part: &[u8]) -> bool {
-        let room = KEY_LEN - usize::from(self.len);
-        let n = part.len().min(room);
-        let at = usize::from(self.len);
-        self.bytes[at..at + n].copy_from_slice(&part[..n]);
-        self.len += n as u8;
+        let n = part.len().min(KEY_LEN - self.len);
+        self.buf[self.len..self.len + n].copy_from_slice(&part[..n]);
+        self.len += n;
         n == part.len()
     }
 
-    /// Append as much of another key as fits; false once full. Same as `push` of its
-    /// bytes, but copies a fixed-size block (no call to `memcpy` on the interning path).
+    /// Append as much of another key as fits; false once full.
+    #[inline]
     fn push_key(&mut self, other: &Key) -> bool {
-        let at = usize::from(self.len);
-        let n = usize::from(other.len).min(KEY_LEN - at);
-        let mut buf = [0u8; 2 * KEY_LEN];
-        buf[..KEY_LEN].copy_from_slice(&self.bytes);
-        buf[at..at + KEY_LEN].copy_from_slice(&other.bytes);
-        // Past `other`'s length its bytes are zero, so the bytes past the new length stay
-        // zero, as `push` leaves them (the derived equality compares all of them).
-        self.bytes.copy_from_slice(&buf[..KEY_LEN]);
-        self.len += n as u8;
+        let n = usize::from(other.len).min(KEY_LEN - self.len);
+        self.buf[self.len..self.len + KEY_LEN].copy_from_slice(&other.bytes);
+        self.len += n;
         n == usize::from(other.len)
     }
 
@@ -88,6 +92,15 @@ impl Key {
             buf[i] = b'-';
         }
         self.push(&buf[i..])
+    }
+
+    fn finish(self) -> Key {
+        let mut bytes = [0; KEY_LEN];
+        bytes.copy_from_slice(&self.buf[..KEY_LEN]);
+        Key {
+            len: self.len as u8,
+            bytes,
+        }
     }
 }
 
@@ -264,8 +277,8 @@ impl Context {
     }
 
     /// The existing node with this structural hash that `same(parts, node)` accepts, or
-    /// else a new node `make(parts)` (which `same` must accept). One table probe per salt
-    /// tried; nothing is allocated when the node exists.
+    /// else a new node `make(parts)` (which `same` must accept). Nothing is allocated
+    /// when the node exists.
     fn find_or_insert<P>(
         &mut self,
         hash: u128,
@@ -274,22 +287,15 @@ impl Context {
         make: impl FnOnce(P) -> Node,
     ) -> Id {
         let mut salt = 0u64;
-        let id = loop {
-            match self.table.entry(salted(hash, salt) as u64) {
-                Entry::Occupied(o) => {
-                    let id = *o.get();
-                    if same(&parts, &self.nodes[id.index()].node) {
-                        return id;
-                    }
-                    salt += 1;
-                }
-                Entry::Vacant(v) => {
-                    let id = Id(self.nodes.len() as u32);
-                    v.insert(id);
-                    break id;
-                }
+        let slot = loop {
+            let slot = salted(hash, salt) as u64;
+            match self.table.get(&slot) {
+                None => break slot,
+                Some(&id) if same(&parts, &self.nodes[id.index()].node) => return id,
+                Some(_) => salt += 1,
             }
         };
+        let id = Id(self.nodes.len() as u32);
         let node = make(parts);
         let key = self.make_key(&node);
         let degree = self.degree_of(&node);
@@ -299,6 +305,9 @@ impl Context {
             key,
             degree,
         });
+        // Last: the store to a (likely uncached) table bucket then completes in the
+        // background instead of stalling the key's construction.
+        self.table.insert(slot, id);
         id
     }
 
@@ -354,7 +363,7 @@ impl Context {
     }
 
     fn make_key(&self, node: &Node) -> Key {
-        let mut k = Key::new();
+        let mut k = KeyWriter::new();
         match node {
             Node::Num(r) => {
                 k.push(b"#");
@@ -397,7 +406,7 @@ impl Context {
                 }
             }
         }
-        k
+        k.finish()
     }
 
     /// The canonical order of two expressions (factors of a product, and the tie-break of

@@ -52,6 +52,25 @@ impl Limits {
         true
     }
 
+    /// `admits(&mono_mul(a, b))`, without building the product.
+    fn admits_product(&self, a: &Mono, b: &Mono) -> bool {
+        if !self.truncated() {
+            return true;
+        }
+        let mut deg: SmallVec<[u32; 4]> = SmallVec::from_elem(0, self.orders.len());
+        let exponent = |m: &Mono, v: u16| m.iter().find(|p| p.0 == v).map_or(0, |p| p.1);
+        // Exponents of a shared variable add as in `mono_mul` (saturating in u16).
+        let a_parts = a
+            .iter()
+            .map(|&(v, e)| (v, e.saturating_add(exponent(b, v))));
+        let b_only = b.iter().filter(|p| exponent(a, p.0) == 0).copied();
+        for (v, e) in a_parts.chain(b_only) {
+            let g = self.group_of[usize::from(v)];
+            deg[g] += u32::from(e);
+        }
+        deg.iter().zip(&self.orders).all(|(d, o)| d <= o)
+    }
+
     /// Highest total degree a kept monomial can have (bounds the series lengths).
     fn max_total(&self) -> u32 {
         self.orders
@@ -286,7 +305,7 @@ impl PolyAlgebra<'_> {
         terms.iter().enumerate().all(|(i, (a, _))| {
             terms[i..]
                 .iter()
-                .all(|(b, _)| !self.limits.admits(&mono_mul(a, b)))
+                .all(|(b, _)| !self.limits.admits_product(a, b))
         })
     }
 
