@@ -126,6 +126,45 @@ pub(crate) struct NodeData {
     pub(crate) degree: u32,
 }
 
+/// Nodes per arena chunk (a power of two): 16 384 nodes, about 1.5 MB.
+const CHUNK_BITS: usize = 14;
+
+/// Append-only node storage in fixed-size chunks. Growing never moves the nodes already
+/// stored, so a large arena costs no reallocation copies (and no transient doubling of
+/// its memory) as operations add nodes to it.
+#[derive(Default)]
+pub(crate) struct Arena {
+    chunks: Vec<Vec<NodeData>>,
+    len: usize,
+}
+
+impl Arena {
+    /// Number of nodes.
+    pub(crate) fn len(&self) -> usize {
+        self.len
+    }
+
+    fn push(&mut self, data: NodeData) {
+        match self.chunks.last_mut() {
+            Some(chunk) if chunk.len() < 1 << CHUNK_BITS => chunk.push(data),
+            _ => {
+                let mut chunk = Vec::with_capacity(1 << CHUNK_BITS);
+                chunk.push(data);
+                self.chunks.push(chunk);
+            }
+        }
+        self.len += 1;
+    }
+}
+
+impl std::ops::Index<usize> for Arena {
+    type Output = NodeData;
+
+    fn index(&self, i: usize) -> &NodeData {
+        &self.chunks[i >> CHUNK_BITS][i & ((1 << CHUNK_BITS) - 1)]
+    }
+}
+
 /// The arena that owns every expression and symbol.
 ///
 /// Expressions are immutable and interned: building the same canonical expression twice
@@ -133,7 +172,7 @@ pub(crate) struct NodeData {
 /// truncation, printing) walk the DAG iteratively in id order, so depth never costs
 /// stack, and memoise per node, so shared subexpressions are visited once.
 pub struct Context {
-    pub(crate) nodes: Vec<NodeData>,
+    pub(crate) nodes: Arena,
     /// Hash-consing table: the low 64 bits of a node's (salted) structural hash to its id.
     /// Equal keys of different nodes are told apart by comparing nodes and probing on
     /// with the next salt (see [`Context::find_or_insert`]).
@@ -163,7 +202,7 @@ impl Context {
     /// An empty context.
     pub fn new() -> Self {
         let mut ctx = Context {
-            nodes: Vec::new(),
+            nodes: Arena::default(),
             table: HashMap::default(),
             symbols: Vec::new(),
             sym_nodes: Vec::new(),
