@@ -5,7 +5,7 @@
 //! ~100 000 nodes) and `deep` (a chain `sin(y + sin(y + ...))` 50 000 levels deep,
 //! 100 000 nodes). Node counts are printed once so the README can quote them.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use kane_core::{Context, Id, Orders, Role, Symbol};
 use quote::quote;
 use std::hint::black_box;
@@ -112,5 +112,40 @@ fn engine(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, engine);
+/// The same operations at a quarter, half and all of the size: the growth with size
+/// (linear, if the engine is right) is read off these.
+fn scaling(c: &mut Criterion) {
+    type Shape = (&'static str, fn(usize) -> Built, usize);
+    let shapes: [Shape; 2] = [("wide", build_wide, 25_000), ("deep", build_deep, 50_000)];
+    for (name, build, full) in shapes {
+        let mut g = c.benchmark_group(format!("scaling_{name}"));
+        g.sample_size(10);
+        for size in [full / 4, full / 2, full] {
+            let nodes = {
+                let b = build(size);
+                b.cx.dag_size(&[b.root])
+            };
+            g.bench_with_input(BenchmarkId::new("diff", nodes), &size, |bench, &n| {
+                bench.iter_batched_ref(
+                    || build(n),
+                    |b| black_box(b.cx.diff(b.root, b.x).unwrap()),
+                    criterion::BatchSize::LargeInput,
+                )
+            });
+            g.bench_with_input(BenchmarkId::new("truncate", nodes), &size, |bench, &n| {
+                bench.iter_batched_ref(
+                    || build(n),
+                    |b| {
+                        let o = Orders::new().group("x", 1, &[b.x]);
+                        black_box(b.cx.truncate(b.root, &o).unwrap())
+                    },
+                    criterion::BatchSize::LargeInput,
+                )
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, engine, scaling);
 criterion_main!(benches);

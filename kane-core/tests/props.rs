@@ -41,6 +41,7 @@ use kane_core::{
 use proc_macro2::{Ident, Span, TokenStream};
 use proptest::collection::vec;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use proptest::test_runner::TestCaseError;
 use quote::quote;
 use std::fmt;
@@ -87,6 +88,14 @@ fn with_cases(cases: u32) -> ProptestConfig {
         max_global_rejects: 8192,
         // Never write regression files next to the test: the seed is in the failure.
         failure_persistence: None,
+        // A fixed seed keeps CI reproducible; explore other cases with
+        // `PROPTEST_RNG_SEED=<u64> cargo test -p kane-core --test props`.
+        rng_seed: RngSeed::Fixed(
+            std::env::var("PROPTEST_RNG_SEED")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(0x6b61_6e65),
+        ),
         ..ProptestConfig::default()
     }
 }
@@ -1479,14 +1488,19 @@ proptest! {
             let (tv, ts) = env.evaluated(t, &q)?;
             Some(((fv - tv).abs(), fs.max(ts)))
         };
-        let (Some((e0, s0)), Some((e5, s5)), Some((e6, s6))) = (err(0.0), err(1e-5), err(1e-6)) else {
+        let (Some((e0, s0)), Some((e5, s5)), Some((e6, s6)), Some((e7, s7))) =
+            (err(0.0), err(1e-5), err(1e-6), err(1e-7))
+        else {
             return Err(reject("not usable near 0"));
         };
-        let noise = 1e-13 * (1.0 + s0.max(s5).max(s6)) + 2.0 * e0;
+        let noise = 1e-13 * (1.0 + s0.max(s5).max(s6).max(s7)) + 2.0 * e0;
+        // o(eps) must show between some pair of scales: near a pole (tan close to pi/2)
+        // the quadratic regime only starts at smaller eps, while a kink like |x| stays
+        // O(eps) at every scale.
         prop_assert!(
-            e6 <= 0.05 * e5 + noise,
-            "truncation {} of {} at {:?}: error {} at eps=1e-5, {} at eps=1e-6 (not o(eps))",
-            env.cx.to_text(t), e, p, e5, e6
+            e6 <= 0.05 * e5 + noise || e7 <= 0.05 * e6 + noise,
+            "truncation {} of {} at {:?}: error {} at eps=1e-5, {} at 1e-6, {} at 1e-7 (not o(eps))",
+            env.cx.to_text(t), e, p, e5, e6, e7
         );
     }
 
