@@ -288,13 +288,13 @@ fn point() -> impl Strategy<Value = Point> {
     prop::array::uniform5(coord)
 }
 
-/// The same tree with the operands of every `+` and `*` swapped.
-fn mirror(e: &E) -> E {
-    let m = |e: &E| bx(mirror(e));
+/// `e` with `f` applied to each direct child; leaves are unchanged.
+fn map_children(e: &E, f: &dyn Fn(&E) -> E) -> E {
+    let m = |e: &E| bx(f(e));
     match e {
         Num(..) | Sym(_) => e.clone(),
-        Add(l, r) => Add(m(r), m(l)),
-        Mul(l, r) => Mul(m(r), m(l)),
+        Add(l, r) => Add(m(l), m(r)),
+        Mul(l, r) => Mul(m(l), m(r)),
         Sub(l, r) => Sub(m(l), m(r)),
         Div(l, r) => Div(m(l), m(r)),
         Neg(a) => Neg(m(a)),
@@ -303,6 +303,15 @@ fn mirror(e: &E) -> E {
         Cos(a) => Cos(m(a)),
         Tan(a) => Tan(m(a)),
         Sqrt(a) => Sqrt(m(a)),
+    }
+}
+
+/// The same tree with the operands of every `+` and `*` swapped.
+fn mirror(e: &E) -> E {
+    match map_children(e, &mirror) {
+        Add(l, r) => Add(r, l),
+        Mul(l, r) => Mul(r, l),
+        other => other,
     }
 }
 
@@ -1452,20 +1461,9 @@ fn kinky_expr() -> BoxedStrategy<E> {
 
 /// `e` with every `x` replaced by `x^2`.
 fn square_x(e: &E) -> E {
-    let m = |e: &E| bx(square_x(e));
     match e {
         Sym(X) => Pow(bx(Sym(X)), 2),
-        Num(..) | Sym(_) => e.clone(),
-        Add(l, r) => Add(m(l), m(r)),
-        Mul(l, r) => Mul(m(l), m(r)),
-        Sub(l, r) => Sub(m(l), m(r)),
-        Div(l, r) => Div(m(l), m(r)),
-        Neg(a) => Neg(m(a)),
-        Pow(a, k) => Pow(m(a), *k),
-        Sin(a) => Sin(m(a)),
-        Cos(a) => Cos(m(a)),
-        Tan(a) => Tan(m(a)),
-        Sqrt(a) => Sqrt(m(a)),
+        _ => map_children(e, &square_x),
     }
 }
 
