@@ -74,6 +74,16 @@ pub enum Error {
         /// Description of the handle.
         what: String,
     },
+    /// A frame handle or name that is not in the frame tree.
+    UnknownFrame {
+        /// The handle or name.
+        what: String,
+    },
+    /// A name declared twice.
+    DuplicateName {
+        /// The name.
+        name: String,
+    },
     /// A failure inside the engine that indicates a bug; please report it.
     Internal {
         /// What went wrong.
@@ -125,6 +135,8 @@ impl fmt::Display for Error {
                 write!(f, "integer exponent overflows i32 in a power of {expr}")
             }
             Error::ForeignHandle { what } => write!(f, "{what} does not belong to this context"),
+            Error::UnknownFrame { what } => write!(f, "unknown {what}"),
+            Error::DuplicateName { name } => write!(f, "`{name}` is declared twice"),
             Error::Internal { what } => write!(f, "internal error in kane-core (a bug): {what}"),
             Error::BadTruncation { reason } => write!(f, "bad truncation orders: {reason}"),
         }

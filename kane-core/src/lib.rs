@@ -38,6 +38,7 @@ mod eval;
 mod expand;
 mod hash;
 mod linsolve;
+pub mod mechanics;
 mod memo;
 mod node;
 mod poly;

@@ -1,0 +1,251 @@
+//! Reference frames: a Newtonian root and frames by simple rotations about an axis of
+//! their parent, with direction cosine matrices composed along the chain.
+
+use super::Vector;
+use crate::{Context, Error, Id, Result, Symbol};
+
+/// A basis direction of a frame.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Axis {
+    /// First unit vector (`x`, `1`).
+    X,
+    /// Second unit vector (`y`, `2`).
+    Y,
+    /// Third unit vector (`z`, `3`).
+    Z,
+}
+
+impl Axis {
+    /// Index 0, 1 or 2.
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
+/// Handle of a frame in its [`Frames`].
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+pub struct Frame(pub(crate) u32);
+
+/// A 3x3 matrix of expressions.
+pub type Matrix3 = [[Id; 3]; 3];
+
+struct FrameData {
+    name: String,
+    parent: Option<Frame>,
+    /// Rows: this frame's unit vectors in the parent's components.
+    dcm: Matrix3,
+    /// The simple rotation that made the frame: parent axis and angle.
+    rotation: Option<(Axis, Id)>,
+}
+
+/// The tree of reference frames of one model, rooted at a Newtonian frame.
+///
+/// A frame made by rotating its parent anticlockwise by `angle` about the parent's
+/// `axis` has the direction cosines of Tu (2020) Table 1: about `z` by `psi`,
+/// `a1 = cos(psi) n1 + sin(psi) n2`, `a2 = -sin(psi) n1 + cos(psi) n2`, `a3 = n3`.
+pub struct Frames {
+    data: Vec<FrameData>,
+}
+
+impl Frames {
+    /// A tree with only the Newtonian frame.
+    pub fn new(cx: &mut Context, newtonian: &str) -> Self {
+        let (z, o) = (cx.zero(), cx.one());
+        Frames {
+            data: vec![FrameData {
+                name: newtonian.to_string(),
+                parent: None,
+                dcm: [[o, z, z], [z, o, z], [z, z, o]],
+                rotation: None,
+            }],
+        }
+    }
+
+    /// The Newtonian (root) frame.
+    pub fn newtonian(&self) -> Frame {
+        Frame(0)
+    }
+
+    /// Error unless `f` is a frame of this tree.
+    pub fn check(&self, f: Frame) -> Result<()> {
+        if (f.0 as usize) < self.data.len() {
+            Ok(())
+        } else {
+            Err(Error::UnknownFrame {
+                what: format!("frame handle {}", f.0),
+            })
+        }
+    }
+
+    /// A frame by name.
+    pub fn lookup(&self, name: &str) -> Result<Frame> {
+        self.data
+            .iter()
+            .position(|d| d.name == name)
+            .map(|i| Frame(i as u32))
+            .ok_or_else(|| Error::UnknownFrame {
+                what: format!("frame `{name}`"),
+            })
+    }
+
+    /// The frame's name.
+    pub fn name(&self, f: Frame) -> &str {
+        self.data
+            .get(f.0 as usize)
+            .map_or("<foreign frame>", |d| &d.name)
+    }
+
+    /// The parent frame (`None` for the Newtonian frame).
+    pub fn parent(&self, f: Frame) -> Option<Frame> {
+        self.data.get(f.0 as usize).and_then(|d| d.parent)
+    }
+
+    /// A new frame rotated from `parent` by `angle` about the parent's `axis`.
+    /// The angle may be a constant (a contact frame at a fixed angle) or depend on
+    /// coordinates. Names must be unique.
+    pub fn rotate(
+        &mut self,
+        cx: &mut Context,
+        name: &str,
+        parent: Frame,
+        axis: Axis,
+        angle: Id,
+    ) -> Result<Frame> {
+        self.check(parent)?;
+        cx.check(angle)?;
+        if self.lookup(name).is_ok() {
+            return Err(Error::DuplicateName { name: name.into() });
+        }
+        let (c, s) = (cx.cos(angle), cx.sin(angle));
+        let ms = cx.neg(s);
+        let (z, o) = (cx.zero(), cx.one());
+        let dcm = match axis {
+            Axis::X => [[o, z, z], [z, c, s], [z, ms, c]],
+            Axis::Y => [[c, z, ms], [z, o, z], [s, z, c]],
+            Axis::Z => [[c, s, z], [ms, c, z], [z, z, o]],
+        };
+        self.data.push(FrameData {
+            name: name.to_string(),
+            parent: Some(parent),
+            dcm,
+            rotation: Some((axis, angle)),
+        });
+        Ok(Frame(self.data.len() as u32 - 1))
+    }
+
+    /// The chain from `f` up to the root, `f` first.
+    fn ancestors(&self, f: Frame) -> Vec<Frame> {
+        let mut out = vec![f];
+        let mut cur = f;
+        while let Some(p) = self.parent(cur) {
+            out.push(p);
+            cur = p;
+        }
+        out
+    }
+
+    /// Components in `to` of a vector given by components `c` in `from`.
+    pub fn transform(
+        &self,
+        cx: &mut Context,
+        c: [Id; 3],
+        from: Frame,
+        to: Frame,
+    ) -> Result<[Id; 3]> {
+        self.check(from)?;
+        self.check(to)?;
+        let up = self.ancestors(from);
+        let down = self.ancestors(to);
+        let common = *up
+            .iter()
+            .find(|f| down.contains(f))
+            .unwrap_or(&self.newtonian());
+        let mut v = c;
+        // Up from `from` to the common ancestor: d_j = sum_i C[i][j] c_i.
+        for &f in up.iter().take_while(|&&f| f != common) {
+            let m = self.data[f.0 as usize].dcm;
+            v = [0, 1, 2].map(|j| {
+                let parts: Vec<Id> = (0..3).map(|i| cx.mul(m[i][j], v[i])).collect();
+                cx.sum(parts)
+            });
+        }
+        // Down to `to`: c_i = sum_j C[i][j] d_j, outermost frame first.
+        let path: Vec<Frame> = down.iter().copied().take_while(|&f| f != common).collect();
+        for &f in path.iter().rev() {
+            let m = self.data[f.0 as usize].dcm;
+            v = [0, 1, 2].map(|i| {
+                let parts: Vec<Id> = (0..3).map(|j| cx.mul(m[i][j], v[j])).collect();
+                cx.sum(parts)
+            });
+        }
+        Ok(v)
+    }
+
+    /// The direction cosine matrix whose rows are `of`'s unit vectors in `in_frame`'s
+    /// components (Table 1 of the paper for adjacent frames).
+    pub fn dcm(&self, cx: &mut Context, of: Frame, in_frame: Frame) -> Result<Matrix3> {
+        let (z, o) = (cx.zero(), cx.one());
+        let rows = [[o, z, z], [z, o, z], [z, z, o]];
+        let mut out = rows;
+        for (i, r) in rows.iter().enumerate() {
+            out[i] = self.transform(cx, *r, of, in_frame)?;
+        }
+        Ok(out)
+    }
+
+    /// Unit vector `axis` of frame `f`.
+    pub fn unit(&self, cx: &Context, f: Frame, axis: Axis) -> Vector {
+        let mut c = [cx.zero(); 3];
+        c[axis.index()] = cx.one();
+        Vector::new(f, c)
+    }
+
+    /// Angular velocity of `f` in its parent from the simple rotation that made it:
+    /// `angle' * axis`, with `angle'` the total time derivative (`rates` gives the
+    /// kinematic differential equations, see [`Context::time_derivative`]).
+    fn relative_angular_velocity(
+        &self,
+        cx: &mut Context,
+        f: Frame,
+        rates: &dyn Fn(Symbol) -> Option<Id>,
+    ) -> Result<Vector> {
+        match self.data[f.0 as usize].rotation {
+            None => Ok(Vector::zero()),
+            Some((axis, angle)) => {
+                let rate = cx.time_derivative(&[angle], rates)?[0];
+                let mut c = [cx.zero(); 3];
+                c[axis.index()] = rate;
+                Ok(Vector::new(f, c))
+            }
+        }
+    }
+
+    /// Angular velocity of `f` relative to `of`, composed along the chain
+    /// (`w_F/N = w_F/root - w_N/root`, eq. (6) of the paper for a chain from N).
+    pub fn angular_velocity(
+        &self,
+        cx: &mut Context,
+        f: Frame,
+        relative_to: Frame,
+        rates: &dyn Fn(Symbol) -> Option<Id>,
+    ) -> Result<Vector> {
+        self.check(f)?;
+        self.check(relative_to)?;
+        let mut w = Vector::zero();
+        for g in self.ancestors(f) {
+            let r = self.relative_angular_velocity(cx, g, rates)?;
+            w = w.add(cx, &r);
+        }
+        for g in self.ancestors(relative_to) {
+            let r = self.relative_angular_velocity(cx, g, rates)?;
+            let m1 = cx.int(-1);
+            let r = r.scale(cx, m1);
+            w = w.add(cx, &r);
+        }
+        Ok(w)
+    }
+}

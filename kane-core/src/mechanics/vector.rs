@@ -1,0 +1,156 @@
+//! Vectors with measure numbers in any frames: `v = sum over frames F of c_F . f`.
+
+use super::{Frame, Frames};
+use crate::{Context, Id, Result, Symbol};
+use std::collections::BTreeMap;
+
+/// A vector as components in one or more frames, kept per frame until expressed.
+/// Frames with all-zero components are not stored; the zero vector stores none.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Vector {
+    parts: BTreeMap<Frame, [Id; 3]>,
+}
+
+impl Vector {
+    /// The zero vector.
+    pub fn zero() -> Self {
+        Vector::default()
+    }
+
+    /// `c[0] f1 + c[1] f2 + c[2] f3`.
+    pub fn new(frame: Frame, c: [Id; 3]) -> Self {
+        let mut v = Vector::default();
+        v.parts.insert(frame, c);
+        v
+    }
+
+    /// The frames this vector has components in, in handle order.
+    pub fn frames(&self) -> impl Iterator<Item = Frame> + '_ {
+        self.parts.keys().copied()
+    }
+
+    /// True when no components are stored (the zero vector in canonical form).
+    pub fn is_zero(&self) -> bool {
+        self.parts.is_empty()
+    }
+
+    fn insert(&mut self, cx: &mut Context, f: Frame, c: [Id; 3]) {
+        let entry = self.parts.entry(f).or_insert([cx.zero(); 3]);
+        for i in 0..3 {
+            entry[i] = cx.add(entry[i], c[i]);
+        }
+        if entry.iter().all(|&e| cx.is_zero(e)) {
+            self.parts.remove(&f);
+        }
+    }
+
+    /// `self + other`.
+    pub fn add(&self, cx: &mut Context, other: &Vector) -> Vector {
+        let mut out = self.clone();
+        for (&f, &c) in &other.parts {
+            out.insert(cx, f, c);
+        }
+        out
+    }
+
+    /// `self - other`.
+    pub fn sub(&self, cx: &mut Context, other: &Vector) -> Vector {
+        let m1 = cx.int(-1);
+        let neg = other.scale(cx, m1);
+        self.add(cx, &neg)
+    }
+
+    /// `k * self` for a scalar expression `k`.
+    pub fn scale(&self, cx: &mut Context, k: Id) -> Vector {
+        let mut out = Vector::zero();
+        for (&f, c) in &self.parts {
+            let c = c.map(|x| cx.mul(k, x));
+            out.insert(cx, f, c);
+        }
+        out
+    }
+
+    /// The measure numbers in `frame`.
+    pub fn express_in(&self, cx: &mut Context, frames: &Frames, frame: Frame) -> Result<[Id; 3]> {
+        frames.check(frame)?;
+        let mut acc = [cx.zero(); 3];
+        for (&f, &c) in &self.parts {
+            let t = frames.transform(cx, c, f, frame)?;
+            for i in 0..3 {
+                acc[i] = cx.add(acc[i], t[i]);
+            }
+        }
+        Ok(acc)
+    }
+
+    /// The same vector with all its components in `frame`.
+    pub fn in_frame(&self, cx: &mut Context, frames: &Frames, frame: Frame) -> Result<Vector> {
+        let c = self.express_in(cx, frames, frame)?;
+        let mut v = Vector::zero();
+        v.insert(cx, frame, c);
+        Ok(v)
+    }
+
+    /// A frame to work in: the first frame of `self`, else of `other`, else Newtonian.
+    fn work_frame(&self, other: &Vector, frames: &Frames) -> Frame {
+        self.frames()
+            .next()
+            .or_else(|| other.frames().next())
+            .unwrap_or(frames.newtonian())
+    }
+
+    /// Scalar product.
+    pub fn dot(&self, cx: &mut Context, frames: &Frames, other: &Vector) -> Result<Id> {
+        let f = self.work_frame(other, frames);
+        let a = self.express_in(cx, frames, f)?;
+        let b = other.express_in(cx, frames, f)?;
+        let parts: Vec<Id> = (0..3).map(|i| cx.mul(a[i], b[i])).collect();
+        Ok(cx.sum(parts))
+    }
+
+    /// Vector product, with components in the first frame of `self`.
+    pub fn cross(&self, cx: &mut Context, frames: &Frames, other: &Vector) -> Result<Vector> {
+        let f = self.work_frame(other, frames);
+        let a = self.express_in(cx, frames, f)?;
+        let b = other.express_in(cx, frames, f)?;
+        let comp = |cx: &mut Context, i: usize, j: usize| {
+            let p = cx.mul(a[i], b[j]);
+            let q = cx.mul(a[j], b[i]);
+            cx.sub(p, q)
+        };
+        let c = [comp(cx, 1, 2), comp(cx, 2, 0), comp(cx, 0, 1)];
+        let mut v = Vector::zero();
+        v.insert(cx, f, c);
+        Ok(v)
+    }
+
+    /// Magnitude `sqrt(v . v)`.
+    pub fn magnitude(&self, cx: &mut Context, frames: &Frames) -> Result<Id> {
+        let d = self.dot(cx, frames, self)?;
+        cx.sqrt(d)
+    }
+
+    /// Time derivative in `frame`: for each part in frame `F`, the derivative of its
+    /// measure numbers plus `w_F/frame x part` (the transport theorem).
+    pub fn dt(
+        &self,
+        cx: &mut Context,
+        frames: &Frames,
+        frame: Frame,
+        rates: &dyn Fn(Symbol) -> Option<Id>,
+    ) -> Result<Vector> {
+        frames.check(frame)?;
+        let mut out = Vector::zero();
+        for (&f, &c) in &self.parts {
+            let d = cx.time_derivative(&c, rates)?;
+            out.insert(cx, f, [d[0], d[1], d[2]]);
+            let w = frames.angular_velocity(cx, f, frame, rates)?;
+            if !w.is_zero() {
+                let part = Vector::new(f, c);
+                let t = w.cross(cx, frames, &part)?;
+                out = out.add(cx, &t);
+            }
+        }
+        Ok(out)
+    }
+}
