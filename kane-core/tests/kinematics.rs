@@ -210,3 +210,116 @@ fn bad_frames_are_typed_errors() {
         Err(Error::UnknownFrame { .. })
     ));
 }
+
+/// Eqs. (31)-(34): the angular velocity (5) with the constraints (15) and (26)
+/// substituted, split into partial angular velocities for u3, u5 and a remainder.
+/// u1 comes from solving the contact conditions (24)-(25) with the engine; the
+/// result is compared with the printed Delta, Delta_1 of eqs. (28)-(29).
+#[test]
+fn partial_angular_velocities_are_eqs_32_to_34() {
+    let Wheelset {
+        mut cx,
+        frames,
+        psi,
+        phi,
+        ..
+    } = wheelset();
+    let b = frames.lookup("B").unwrap();
+    let sp = |cx: &mut Context, n: &str| cx.symbol(n, Role::Speed).unwrap();
+    let [u1, u2, u3, u5, u6] = ["u1", "u2", "u3", "u5", "u6"].map(|n| sp(&mut cx, n));
+    let y = cx.symbol("y", Role::Coordinate).unwrap();
+    let lambda = cx.symbol("lambda", Role::Parameter).unwrap();
+    let (a, r0, v) = (
+        cx.parameter("a").unwrap(),
+        cx.parameter("r0").unwrap(),
+        cx.parameter("V").unwrap(),
+    );
+    let [pe, fe, ye, le] = [psi, phi, y, lambda].map(|s| cx.sym(s));
+    let [u1e, u2e, u3e, u5e, u6e] = [u1, u2, u3, u5, u6].map(|s| cx.sym(s));
+    // Contact conditions (24)-(25) with delta_L = delta_R = lambda, Delta_L = Delta_R = 0.
+    let tl = cx.tan(le);
+    let ytl = cx.mul(ye, tl);
+    let rl = cx.add(r0, ytl);
+    let rr = cx.sub(r0, ytl);
+    let (cl, sl) = (cx.cos(le), cx.sin(le));
+    let (cps, sps) = (cx.cos(pe), cx.sin(pe));
+    let t1 = cx.mul(u5e, cps);
+    let t2 = cx.mul(v, sps);
+    let w = cx.sub(t1, t2);
+    let lp = cx.add(le, fe);
+    let lm = cx.sub(le, fe);
+    let acl = cx.mul(a, cl);
+    let kl = {
+        let q = cx.mul(rl, sl);
+        cx.sub(acl, q)
+    };
+    let kr = {
+        let q = cx.mul(rr, sl);
+        cx.sub(acl, q)
+    };
+    let (clp, slp, clm, slm) = (cx.cos(lp), cx.sin(lp), cx.cos(lm), cx.sin(lm));
+    let e24 = {
+        let p = cx.mul(kl, u1e);
+        let q = cx.mul(clp, u6e);
+        let r = cx.mul(slp, w);
+        let s = cx.add(p, q);
+        cx.sub(s, r)
+    };
+    let e25 = {
+        let p = cx.mul(kr, u1e);
+        let q = cx.mul(clm, u6e);
+        let r = cx.mul(slm, w);
+        let s = cx.add(q, r);
+        cx.sub(s, p)
+    };
+    let sol = cx.solve_affine(&[e24, e25], &[u1, u6]).unwrap();
+    // (15): u2 = tan(phi) u3 + V/r0.
+    let tf = cx.tan(fe);
+    let t = cx.mul(tf, u3e);
+    let vr = cx.div(v, r0).unwrap();
+    let u2_sol = cx.add(t, vr);
+    // (5): w_D/N = u1 b1 + u2 b2 + u3 b3, constraints substituted.
+    let omega = Vector::new(b, [u1e, u2e, u3e]);
+    let omega = omega
+        .subs(&mut cx, &[(u1e, sol[0]), (u2e, u2_sol)])
+        .unwrap();
+    let (parts, rest) = omega.partials(&mut cx, &[u3, u5]).unwrap();
+    let comps = |cx: &mut Context, v: &Vector| v.express_in(cx, &frames, b).unwrap();
+    let (w1, w2, wt) = (
+        comps(&mut cx, &parts[0]),
+        comps(&mut cx, &parts[1]),
+        comps(&mut cx, &rest),
+    );
+    let at = [
+        (psi, 0.02),
+        (phi, 0.003),
+        (y, 0.004),
+        (lambda, 0.05),
+        (cx.lookup("a").unwrap(), 0.7176),
+        (cx.lookup("r0").unwrap(), 0.533),
+        (cx.lookup("V").unwrap(), 40.0),
+    ];
+    let (ps, f, yy, l, aa, rz, vv) = (0.02f64, 0.003f64, 0.004f64, 0.05f64, 0.7176, 0.533, 40.0);
+    // Printed (28)-(29) with the section 2.5 geometry.
+    let (rlv, rrv) = (rz + yy * l.tan(), rz - yy * l.tan());
+    let delta = (aa * l.cos() - rlv * l.sin()) * (l - f).cos()
+        + (aa * l.cos() - rrv * l.sin()) * (l + f).cos();
+    let delta1 = (2.0 * l).sin();
+    let printed = [
+        [0.0, f.tan(), 1.0],                             // (32)
+        [delta1 * ps.cos() / delta, 0.0, 0.0],           // (33)
+        [-delta1 / delta * vv * ps.sin(), vv / rz, 0.0], // (34)
+    ];
+    for (k, got) in [w1, w2, wt].iter().enumerate() {
+        for i in 0..3 {
+            let g = value(&cx, got[i], &at);
+            assert!(
+                (g - printed[k][i]).abs() < 1e-12 * (1.0 + printed[k][i].abs()),
+                "eq. ({}) component b{}: {g} vs printed {}",
+                32 + k,
+                i + 1,
+                printed[k][i]
+            );
+        }
+    }
+}

@@ -124,6 +124,41 @@ impl Vector {
         Ok(v)
     }
 
+    /// Partial vectors with respect to generalised speeds: for a vector affine in the
+    /// speeds, `v = sum_r partial[r] * u_r + remainder` (Kane's partial velocities and
+    /// partial angular velocities, eqs. (31) and (35) of the paper). An error names a
+    /// term that is not linear in the speeds.
+    pub fn partials(&self, cx: &mut Context, speeds: &[Symbol]) -> Result<(Vec<Vector>, Vector)> {
+        let mut partials = vec![Vector::zero(); speeds.len()];
+        let mut rest = Vector::zero();
+        for (&f, c) in &self.parts {
+            let mut pc = vec![[cx.zero(); 3]; speeds.len()];
+            let mut rc = [cx.zero(); 3];
+            for (i, &ci) in c.iter().enumerate() {
+                let (coeffs, r) = cx.linear_coefficients(ci, speeds)?;
+                for (k, co) in coeffs.into_iter().enumerate() {
+                    pc[k][i] = co;
+                }
+                rc[i] = r;
+            }
+            for (k, comps) in pc.into_iter().enumerate() {
+                partials[k].insert(cx, f, comps);
+            }
+            rest.insert(cx, f, rc);
+        }
+        Ok((partials, rest))
+    }
+
+    /// Substitute in every measure number (e.g. dependent speeds by their solution).
+    pub fn subs(&self, cx: &mut Context, pairs: &[(Id, Id)]) -> Result<Vector> {
+        let mut out = Vector::zero();
+        for (&f, c) in &self.parts {
+            let n = cx.subs_all(c, pairs)?;
+            out.insert(cx, f, [n[0], n[1], n[2]]);
+        }
+        Ok(out)
+    }
+
     /// Magnitude `sqrt(v . v)`.
     pub fn magnitude(&self, cx: &mut Context, frames: &Frames) -> Result<Id> {
         let d = self.dot(cx, frames, self)?;
