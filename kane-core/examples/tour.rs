@@ -8,63 +8,24 @@
 //!
 //! Run: `cargo run --release -p kane-core --example tour`
 
-use kane_core::{Context, Id, Orders, Result, Role};
+use kane_core::{Context, Id, Orders, Result};
+
+#[path = "support/contact.rs"]
+mod contact;
 
 fn main() -> Result<()> {
     let mut cx = Context::new();
-    let psi = cx.symbol("psi", Role::Coordinate)?;
-    let phi = cx.symbol("phi", Role::Coordinate)?;
-    let y = cx.symbol("y", Role::Coordinate)?;
-    let u1 = cx.symbol("u1", Role::Speed)?;
-    let u5 = cx.symbol("u5", Role::Speed)?;
-    let u6 = cx.symbol("u6", Role::Speed)?;
-    let lambda = cx.symbol("lambda", Role::Parameter)?;
-    let (a, r0, v) = (cx.parameter("a")?, cx.parameter("r0")?, cx.parameter("V")?);
-    let [psi_e, phi_e, y_e, l] = [psi, phi, y, lambda].map(|s| cx.sym(s));
-    let [u1_e, u5_e, u6_e] = [u1, u5, u6].map(|s| cx.sym(s));
-
-    // Contact angles delta_L = delta_R = lambda; Delta_L = Delta_R = 0 (section 2.5).
-    // r_L = r0 + y tan(lambda), r_R = r0 - y tan(lambda)   (eq. 21)
-    let tl = cx.tan(l);
-    let ytl = cx.mul(y_e, tl);
-    let r_l = cx.add(r0, ytl);
-    let r_r = cx.sub(r0, ytl);
-    // w = u5 cos(psi) - V sin(psi)
-    let cpsi = cx.cos(psi_e);
-    let spsi = cx.sin(psi_e);
-    let t1 = cx.mul(u5_e, cpsi);
-    let t2 = cx.mul(v, spsi);
-    let w = cx.sub(t1, t2);
-    let (cl, sl) = (cx.cos(l), cx.sin(l));
-    let lp = cx.add(l, phi_e);
-    let lm = cx.sub(l, phi_e);
-    let (c_lp, s_lp, c_lm, s_lm) = (cx.cos(lp), cx.sin(lp), cx.cos(lm), cx.sin(lm));
-    // eq. (24): [a cos(dL) - rL sin(dL)] u1 + cos(dL + phi) u6 - sin(dL + phi) w = 0
-    let k_l = {
-        let p = cx.mul(a, cl);
-        let q = cx.mul(r_l, sl);
-        cx.sub(p, q)
-    };
-    let eq24 = {
-        let p = cx.mul(k_l, u1_e);
-        let q = cx.mul(c_lp, u6_e);
-        let r = cx.mul(s_lp, w);
-        let s = cx.add(p, q);
-        cx.sub(s, r)
-    };
-    // eq. (25): -[a cos(dR) - rR sin(dR)] u1 + cos(dR - phi) u6 + sin(dR - phi) w = 0
-    let k_r = {
-        let p = cx.mul(a, cl);
-        let q = cx.mul(r_r, sl);
-        cx.sub(p, q)
-    };
-    let eq25 = {
-        let p = cx.mul(k_r, u1_e);
-        let q = cx.mul(c_lm, u6_e);
-        let r = cx.mul(s_lm, w);
-        let s = cx.add(q, r);
-        cx.sub(s, p)
-    };
+    let contact::Contact {
+        psi,
+        phi,
+        y,
+        u1,
+        u5,
+        u6,
+        lambda,
+        eq24,
+        eq25,
+    } = contact::contact_conditions(&mut cx)?;
     println!("eq. (24): {} = 0", cx.to_text(eq24));
     println!("eq. (25): {} = 0\n", cx.to_text(eq25));
 

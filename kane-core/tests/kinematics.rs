@@ -4,6 +4,9 @@
 use kane_core::mechanics::{Axis, Frames, Vector};
 use kane_core::{Context, Error, Id, Role, Symbol};
 
+#[path = "../examples/support/contact.rs"]
+mod contact;
+
 struct Wheelset {
     cx: Context,
     frames: Frames,
@@ -213,7 +216,8 @@ fn bad_frames_are_typed_errors() {
 
 /// Eqs. (31)-(34): the angular velocity (5) with the constraints (15) and (26)
 /// substituted, split into partial angular velocities for u3, u5 and a remainder.
-/// u1 comes from solving the contact conditions (24)-(25) with the engine; the
+/// u1 comes from solving the contact conditions (24)-(25) (built by the shared
+/// `examples/support/contact.rs`) with the engine; the
 /// result is compared with the printed Delta, Delta_1 of eqs. (28)-(29).
 #[test]
 fn partial_angular_velocities_are_eqs_32_to_34() {
@@ -225,54 +229,14 @@ fn partial_angular_velocities_are_eqs_32_to_34() {
         ..
     } = wheelset();
     let b = frames.lookup("B").unwrap();
-    let sp = |cx: &mut Context, n: &str| cx.symbol(n, Role::Speed).unwrap();
-    let [u1, u2, u3, u5, u6] = ["u1", "u2", "u3", "u5", "u6"].map(|n| sp(&mut cx, n));
-    let y = cx.symbol("y", Role::Coordinate).unwrap();
-    let lambda = cx.symbol("lambda", Role::Parameter).unwrap();
-    let (a, r0, v) = (
-        cx.parameter("a").unwrap(),
-        cx.parameter("r0").unwrap(),
-        cx.parameter("V").unwrap(),
-    );
-    let [pe, fe, ye, le] = [psi, phi, y, lambda].map(|s| cx.sym(s));
-    let [u1e, u2e, u3e, u5e, u6e] = [u1, u2, u3, u5, u6].map(|s| cx.sym(s));
-    // Contact conditions (24)-(25) with delta_L = delta_R = lambda, Delta_L = Delta_R = 0.
-    let tl = cx.tan(le);
-    let ytl = cx.mul(ye, tl);
-    let rl = cx.add(r0, ytl);
-    let rr = cx.sub(r0, ytl);
-    let (cl, sl) = (cx.cos(le), cx.sin(le));
-    let (cps, sps) = (cx.cos(pe), cx.sin(pe));
-    let t1 = cx.mul(u5e, cps);
-    let t2 = cx.mul(v, sps);
-    let w = cx.sub(t1, t2);
-    let lp = cx.add(le, fe);
-    let lm = cx.sub(le, fe);
-    let acl = cx.mul(a, cl);
-    let kl = {
-        let q = cx.mul(rl, sl);
-        cx.sub(acl, q)
-    };
-    let kr = {
-        let q = cx.mul(rr, sl);
-        cx.sub(acl, q)
-    };
-    let (clp, slp, clm, slm) = (cx.cos(lp), cx.sin(lp), cx.cos(lm), cx.sin(lm));
-    let e24 = {
-        let p = cx.mul(kl, u1e);
-        let q = cx.mul(clp, u6e);
-        let r = cx.mul(slp, w);
-        let s = cx.add(p, q);
-        cx.sub(s, r)
-    };
-    let e25 = {
-        let p = cx.mul(kr, u1e);
-        let q = cx.mul(clm, u6e);
-        let r = cx.mul(slm, w);
-        let s = cx.add(q, r);
-        cx.sub(s, p)
-    };
-    let sol = cx.solve_affine(&[e24, e25], &[u1, u6]).unwrap();
+    let c = contact::contact_conditions(&mut cx).unwrap();
+    let (y, lambda) = (c.y, c.lambda);
+    let u2 = cx.symbol("u2", Role::Speed).unwrap();
+    let u3 = cx.symbol("u3", Role::Speed).unwrap();
+    let (v, r0) = (cx.parameter("V").unwrap(), cx.parameter("r0").unwrap());
+    let fe = cx.sym(phi);
+    let [u1e, u2e, u3e] = [c.u1, u2, u3].map(|s| cx.sym(s));
+    let sol = cx.solve_affine(&[c.eq24, c.eq25], &[c.u1, c.u6]).unwrap();
     // (15): u2 = tan(phi) u3 + V/r0.
     let tf = cx.tan(fe);
     let t = cx.mul(tf, u3e);
@@ -283,7 +247,7 @@ fn partial_angular_velocities_are_eqs_32_to_34() {
     let omega = omega
         .subs(&mut cx, &[(u1e, sol[0]), (u2e, u2_sol)])
         .unwrap();
-    let (parts, rest) = omega.partials(&mut cx, &[u3, u5]).unwrap();
+    let (parts, rest) = omega.partials(&mut cx, &[u3, c.u5]).unwrap();
     let comps = |cx: &mut Context, v: &Vector| v.express_in(cx, &frames, b).unwrap();
     let (w1, w2, wt) = (
         comps(&mut cx, &parts[0]),
