@@ -94,6 +94,35 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A point whose velocity is needed (a force acts there, or it carries mass) but
+    /// which has neither a position nor a declared velocity.
+    NoVelocity {
+        /// The point's name.
+        point: String,
+    },
+    /// Coordinates whose time derivatives the declared speeds do not determine.
+    UndeterminedRates {
+        /// The coordinates left without a kinematic differential equation.
+        coordinates: Vec<String>,
+    },
+    /// A declared velocity or angular velocity that contradicts the others.
+    InconsistentKinematics {
+        /// The relation that is not satisfied, as `lhs = rhs` text.
+        relation: String,
+    },
+    /// The operating point is not an equilibrium: an equation keeps a term of order
+    /// zero in the small quantities.
+    NotEquilibrium {
+        /// The equation (the independent speed it belongs to).
+        equation: String,
+        /// The zeroth-order residual.
+        residual: String,
+    },
+    /// A model declaration that cannot be derived as it stands.
+    BadModel {
+        /// What is wrong and what to declare instead.
+        reason: String,
+    },
 }
 
 impl fmt::Display for Error {
@@ -139,6 +168,26 @@ impl fmt::Display for Error {
             Error::DuplicateName { name } => write!(f, "`{name}` is declared twice"),
             Error::Internal { what } => write!(f, "internal error in kane-core (a bug): {what}"),
             Error::BadTruncation { reason } => write!(f, "bad truncation orders: {reason}"),
+            Error::NoVelocity { point } => write!(
+                f,
+                "point `{point}` has no velocity: give it a position or declare its velocity"
+            ),
+            Error::UndeterminedRates { coordinates } => write!(
+                f,
+                "the declared speeds do not determine the rates of {}: declare each rate, \
+                 or an angular velocity or velocity that involves it",
+                coordinates.join(", ")
+            ),
+            Error::InconsistentKinematics { relation } => write!(
+                f,
+                "declared kinematics are inconsistent: {relation} does not hold"
+            ),
+            Error::NotEquilibrium { equation, residual } => write!(
+                f,
+                "the operating point is not an equilibrium: the equation of `{equation}` \
+                 keeps the residual {residual}"
+            ),
+            Error::BadModel { reason } => write!(f, "bad model: {reason}"),
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use super::Vector;
 use crate::{Context, Error, Id, Result, Symbol};
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// A basis direction of a frame.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -26,9 +27,17 @@ impl Axis {
     }
 }
 
-/// Handle of a frame in its [`Frames`].
+/// Handle of a frame in its [`Frames`]: the tree it belongs to and its index there.
+/// Handles order by index (declaration order) within a tree.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
-pub struct Frame(pub(crate) u32);
+pub struct Frame {
+    pub(crate) index: u32,
+    pub(crate) tree: u32,
+}
+
+/// Source of distinct tree tags, so a frame of one model is never read as a frame of
+/// another.
+static NEXT_TREE: AtomicU32 = AtomicU32::new(1);
 
 /// A 3x3 matrix of expressions.
 pub type Matrix3 = [[Id; 3]; 3];
@@ -49,6 +58,7 @@ struct FrameData {
 /// `a1 = cos(psi) n1 + sin(psi) n2`, `a2 = -sin(psi) n1 + cos(psi) n2`, `a3 = n3`.
 pub struct Frames {
     data: Vec<FrameData>,
+    tree: u32,
 }
 
 impl Frames {
@@ -56,6 +66,7 @@ impl Frames {
     pub fn new(cx: &mut Context, newtonian: &str) -> Self {
         let (z, o) = (cx.zero(), cx.one());
         Frames {
+            tree: NEXT_TREE.fetch_add(1, Ordering::Relaxed),
             data: vec![FrameData {
                 name: newtonian.to_string(),
                 parent: None,
@@ -67,17 +78,31 @@ impl Frames {
 
     /// The Newtonian (root) frame.
     pub fn newtonian(&self) -> Frame {
-        Frame(0)
+        self.handle(0)
+    }
+
+    fn handle(&self, index: usize) -> Frame {
+        Frame {
+            index: index as u32,
+            tree: self.tree,
+        }
+    }
+
+    /// Index of a frame handle of this tree.
+    fn slot(&self, f: Frame) -> Option<usize> {
+        (f.tree == self.tree && (f.index as usize) < self.data.len()).then_some(f.index as usize)
     }
 
     /// Error unless `f` is a frame of this tree.
     pub fn check(&self, f: Frame) -> Result<()> {
-        if (f.0 as usize) < self.data.len() {
-            Ok(())
-        } else {
-            Err(Error::UnknownFrame {
-                what: format!("frame handle {}", f.0),
-            })
+        match self.slot(f) {
+            Some(_) => Ok(()),
+            None => Err(Error::UnknownFrame {
+                what: format!(
+                    "frame handle {} (it belongs to another frame tree or model)",
+                    f.index
+                ),
+            }),
         }
     }
 
@@ -86,7 +111,7 @@ impl Frames {
         self.data
             .iter()
             .position(|d| d.name == name)
-            .map(|i| Frame(i as u32))
+            .map(|i| self.handle(i))
             .ok_or_else(|| Error::UnknownFrame {
                 what: format!("frame `{name}`"),
             })
@@ -94,14 +119,23 @@ impl Frames {
 
     /// The frame's name.
     pub fn name(&self, f: Frame) -> &str {
-        self.data
-            .get(f.0 as usize)
-            .map_or("<foreign frame>", |d| &d.name)
+        self.slot(f)
+            .map_or("<foreign frame>", |i| &self.data[i].name)
     }
 
     /// The parent frame (`None` for the Newtonian frame).
     pub fn parent(&self, f: Frame) -> Option<Frame> {
-        self.data.get(f.0 as usize).and_then(|d| d.parent)
+        self.slot(f).and_then(|i| self.data[i].parent)
+    }
+
+    /// The simple rotation that made `f` (parent axis and angle); `None` for the root.
+    pub fn rotation(&self, f: Frame) -> Option<(Axis, Id)> {
+        self.slot(f).and_then(|i| self.data[i].rotation)
+    }
+
+    /// Every frame of the tree, in declaration order (parents before children).
+    pub fn all(&self) -> impl Iterator<Item = Frame> + '_ {
+        (0..self.data.len()).map(|i| self.handle(i))
     }
 
     /// A new frame rotated from `parent` by `angle` about the parent's `axis`.
@@ -134,7 +168,7 @@ impl Frames {
             dcm,
             rotation: Some((axis, angle)),
         });
-        Ok(Frame(self.data.len() as u32 - 1))
+        Ok(self.handle(self.data.len() - 1))
     }
 
     /// The chain from `f` up to the root, `f` first.
@@ -167,7 +201,7 @@ impl Frames {
         let mut v = c;
         // Up from `from` to the common ancestor: d_j = sum_i C[i][j] c_i.
         for &f in up.iter().take_while(|&&f| f != common) {
-            let m = self.data[f.0 as usize].dcm;
+            let m = self.data[f.index as usize].dcm;
             v = [0, 1, 2].map(|j| {
                 let parts: Vec<Id> = (0..3).map(|i| cx.mul(m[i][j], v[i])).collect();
                 cx.sum(parts)
@@ -176,7 +210,7 @@ impl Frames {
         // Down to `to`: c_i = sum_j C[i][j] d_j, outermost frame first.
         let path: Vec<Frame> = down.iter().copied().take_while(|&f| f != common).collect();
         for &f in path.iter().rev() {
-            let m = self.data[f.0 as usize].dcm;
+            let m = self.data[f.index as usize].dcm;
             v = [0, 1, 2].map(|i| {
                 let parts: Vec<Id> = (0..3).map(|j| cx.mul(m[i][j], v[j])).collect();
                 cx.sum(parts)
@@ -213,7 +247,7 @@ impl Frames {
         f: Frame,
         rates: &dyn Fn(Symbol) -> Option<Id>,
     ) -> Result<Vector> {
-        match self.data[f.0 as usize].rotation {
+        match self.data[f.index as usize].rotation {
             None => Ok(Vector::zero()),
             Some((axis, angle)) => {
                 let rate = cx.time_derivative(&[angle], rates)?[0];

@@ -1,9 +1,31 @@
-//! Multibody kinematics on the expression engine (the start of the mechanics layer):
-//! reference frames by chains of simple rotations, and vectors with components in
-//! any frame.
+//! Multibody mechanics by Kane's method on the expression engine.
+//!
+//! Declare a [`Model`] (frames by simple rotations, coordinates, speeds defined
+//! through rates, angular velocities or velocities, points, bodies, particles,
+//! forces, torques, constraints, small quantities), run its kinematic stage with
+//! [`Model::derive`], then take Kane's equations ([`Derivation::equations`]) or the
+//! linearised ones by either route ([`Derivation::linearize`]) and their forms
+//! ([`Linear::forms`]).
 
+mod body;
+mod constraint;
+mod derive;
+mod forms;
 mod frame;
+mod kane;
+mod kinematics;
+mod linearize;
+mod model;
+mod numeric;
 mod vector;
 
-pub use frame::{Axis, Frame, Frames};
+pub use body::{Body, Inertia, Particle};
+pub use constraint::{ConstraintReport, Integrability};
+pub use derive::Derivation;
+pub use forms::{LinearForms, SecondOrder};
+pub use frame::{Axis, Frame, Frames, Matrix3};
+pub use kane::KaneEquations;
+pub use linearize::{Linear, Route};
+pub use model::{ConstraintKind, Model, Point};
+pub use numeric::{NonlinearRhs, StateMatrix};
 pub use vector::Vector;

@@ -29,6 +29,31 @@ impl Vector {
         self.parts.keys().copied()
     }
 
+    /// The stored parts: each frame with its measure numbers, in frame order.
+    pub fn parts(&self) -> impl Iterator<Item = (Frame, [Id; 3])> + '_ {
+        self.parts.iter().map(|(f, c)| (*f, *c))
+    }
+
+    /// Apply `op` to the measure numbers of every part (all three at once, so one
+    /// memo can serve them), e.g. truncation or expansion.
+    pub fn map(
+        &self,
+        cx: &mut Context,
+        op: &mut dyn FnMut(&mut Context, &[Id]) -> Result<Vec<Id>>,
+    ) -> Result<Vector> {
+        let mut out = Vector::zero();
+        for (&f, c) in &self.parts {
+            let n = op(cx, c)?;
+            if n.len() != 3 {
+                return Err(crate::Error::Internal {
+                    what: "vector map returned a wrong number of components".into(),
+                });
+            }
+            out.insert(cx, f, [n[0], n[1], n[2]]);
+        }
+        Ok(out)
+    }
+
     /// True when no components are stored (the zero vector in canonical form).
     pub fn is_zero(&self) -> bool {
         self.parts.is_empty()

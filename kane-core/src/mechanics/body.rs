@@ -1,0 +1,62 @@
+//! Rigid bodies, particles and central inertia dyadics.
+
+use super::{Frame, Frames, Point, Vector};
+use crate::{Context, Id, Result};
+
+/// A central inertia dyadic given by its matrix in one frame's basis:
+/// `I = sum_ij m[i][j] f_i f_j`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Inertia {
+    /// The frame whose basis the matrix refers to.
+    pub frame: Frame,
+    /// The symmetric inertia matrix.
+    pub matrix: [[Id; 3]; 3],
+}
+
+impl Inertia {
+    /// Principal moments `i1, i2, i3` about the frame's axes.
+    pub fn principal(cx: &Context, frame: Frame, i1: Id, i2: Id, i3: Id) -> Self {
+        let z = cx.zero();
+        Inertia {
+            frame,
+            matrix: [[i1, z, z], [z, i2, z], [z, z, i3]],
+        }
+    }
+
+    /// `I . v`.
+    pub fn dot(&self, cx: &mut Context, frames: &Frames, v: &Vector) -> Result<Vector> {
+        let c = v.express_in(cx, frames, self.frame)?;
+        let m = self.matrix;
+        let out = [0, 1, 2].map(|i| {
+            let parts: Vec<Id> = (0..3).map(|j| cx.mul(m[i][j], c[j])).collect();
+            cx.sum(parts)
+        });
+        Ok(Vector::new(self.frame, out))
+    }
+}
+
+/// A rigid body: a frame fixed in it, its mass centre, mass and central inertia.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// The body's name.
+    pub name: String,
+    /// A frame fixed in the body.
+    pub frame: Frame,
+    /// Its mass centre.
+    pub mass_center: Point,
+    /// Its mass.
+    pub mass: Id,
+    /// Its central inertia dyadic.
+    pub inertia: Inertia,
+}
+
+/// A particle: a point with mass.
+#[derive(Clone, Debug)]
+pub struct Particle {
+    /// The particle's name.
+    pub name: String,
+    /// Where it is.
+    pub point: Point,
+    /// Its mass.
+    pub mass: Id,
+}

@@ -1,0 +1,161 @@
+//! The kinematic stage of a derivation: kinematic differential equations, the
+//! constraints in velocity form, their classification and the dependent speeds.
+
+use super::Model;
+use super::constraint::{ConstraintReport, classify, solve_dependent};
+use super::model::ConstraintKind;
+use crate::{Context, Error, Id, Result, Symbol};
+
+/// A model after its kinematic stage. Kane's equations and the linearised forms are
+/// derived from it (see [`Derivation::equations`] and [`Derivation::linearize`]).
+pub struct Derivation<'m> {
+    pub(crate) model: &'m Model,
+    /// `q' = f(q, u, t)` for every coordinate, in all the speeds.
+    pub kinematic: Vec<(Symbol, Id)>,
+    /// The independent speeds, in declaration order.
+    pub independent: Vec<Symbol>,
+    /// Each dependent speed in the coordinates, independent speeds and time.
+    pub dependent: Vec<(Symbol, Id)>,
+    /// `q' = f(q, u, t)` with the dependent speeds eliminated.
+    pub constrained_kinematic: Vec<(Symbol, Id)>,
+    /// One report per declared constraint.
+    pub constraints: Vec<ConstraintReport>,
+    /// `(dependent speed, solution)` as substitution pairs.
+    pub(crate) dependent_pairs: Vec<(Id, Id)>,
+}
+
+impl Model {
+    /// Probe values at the operating point: small symbols at zero, speeds with an
+    /// operating value at it; `None` (the default probe) elsewhere.
+    pub(crate) fn operating_probe(&self, cx: &Context) -> Result<Vec<(Symbol, f64)>> {
+        let mut out = Vec::new();
+        for (_, _, syms) in self.small.groups() {
+            for &s in syms {
+                out.push((s, 0.0));
+            }
+        }
+        for &(s, value) in &self.operating_point {
+            let v = cx.eval(value, &|x| Some(cx.probe_value(x)))?;
+            out.retain(|(x, _)| *x != s);
+            out.push((s, v));
+        }
+        Ok(out)
+    }
+
+    /// Run the kinematic stage: kinematic differential equations, constraints in
+    /// velocity form (configuration constraints differentiated), their classification,
+    /// and the dependent speeds solved from them.
+    pub fn derive(&self, cx: &mut Context) -> Result<Derivation<'_>> {
+        let kinematic = self.kinematic_equations(cx)?;
+        let rate_pairs: Vec<(Id, Id)> = kinematic
+            .iter()
+            .filter_map(|&(q, r)| cx.derivative_symbol(q).map(|d| (cx.sym(d), r)))
+            .collect();
+        let rates = |s: Symbol| kinematic.iter().find(|(q, _)| *q == s).map(|(_, r)| *r);
+        // Speeds in the coordinate rates, for classification: solve q' = f(q, u).
+        let inverse = self.inverse_kinematics(cx, &kinematic).ok();
+        let mut forms = Vec::with_capacity(self.constraints.len());
+        let mut constraints = Vec::with_capacity(self.constraints.len());
+        for c in &self.constraints {
+            let g = match c.kind {
+                ConstraintKind::Configuration => {
+                    if self.speeds.iter().any(|&u| cx.depends_on(c.expr, &[u])) {
+                        return Err(Error::BadModel {
+                            reason: format!(
+                                "configuration constraint `{}` involves speeds: declare it \
+                                 as a velocity constraint",
+                                c.name
+                            ),
+                        });
+                    }
+                    cx.time_derivative(&[c.expr], &rates)?[0]
+                }
+                ConstraintKind::Velocity => cx.subs(c.expr, &rate_pairs)?,
+            };
+            let speeds: Vec<Symbol> = self
+                .speeds
+                .iter()
+                .copied()
+                .filter(|&u| cx.depends_on(g, &[u]))
+                .collect();
+            if speeds.is_empty() {
+                return Err(Error::BadModel {
+                    reason: format!(
+                        "constraint `{}` does not involve any speed ({} = 0): declare it as \
+                         a configuration constraint, or check that it is not identically zero",
+                        c.name,
+                        cx.to_text_short(g)
+                    ),
+                });
+            }
+            let integrability = match c.kind {
+                ConstraintKind::Configuration => super::Integrability::Holonomic,
+                ConstraintKind::Velocity => {
+                    classify(cx, g, &self.coordinates, self.time, inverse.as_deref())?
+                }
+            };
+            forms.push(g);
+            constraints.push(ConstraintReport {
+                name: c.name.clone(),
+                kind: c.kind,
+                velocity_form: g,
+                speeds,
+                integrability,
+            });
+        }
+        let probe_pts = self.operating_probe(cx)?;
+        let probe = |s: Symbol| probe_pts.iter().find(|(x, _)| *x == s).map(|(_, v)| *v);
+        let solved = solve_dependent(cx, &forms, &self.speeds, &self.dependent, &probe)?;
+        let dependent: Vec<(Symbol, Id)> = self.dependent.iter().copied().zip(solved).collect();
+        let dependent_pairs: Vec<(Id, Id)> =
+            dependent.iter().map(|&(u, e)| (cx.sym(u), e)).collect();
+        let rhs: Vec<Id> = kinematic.iter().map(|(_, r)| *r).collect();
+        let crhs = cx.subs_all(&rhs, &dependent_pairs)?;
+        let constrained_kinematic = kinematic.iter().map(|(q, _)| *q).zip(crhs).collect();
+        Ok(Derivation {
+            model: self,
+            kinematic,
+            independent: self.independent(),
+            dependent,
+            constrained_kinematic,
+            constraints,
+            dependent_pairs,
+        })
+    }
+
+    /// The speeds in the coordinate rates, `u = W(q) q' + w`, as substitution pairs
+    /// `(u, expression in q')`, when the kinematic equations can be inverted.
+    fn inverse_kinematics(&self, cx: &mut Context, kde: &[(Symbol, Id)]) -> Result<Vec<(Id, Id)>> {
+        if kde.len() != self.speeds.len() {
+            return Err(Error::BadModel {
+                reason: "as many speeds as coordinates are needed to invert the kinematics".into(),
+            });
+        }
+        let mut eqs = Vec::with_capacity(kde.len());
+        for &(q, r) in kde {
+            let d = cx.derivative_symbol(q).ok_or_else(|| Error::Internal {
+                what: "coordinate without a derivative symbol".into(),
+            })?;
+            let dq = cx.sym(d);
+            eqs.push(cx.sub(dq, r));
+        }
+        let sol = cx.solve_affine(&eqs, &self.speeds)?;
+        Ok(self.speeds.iter().map(|s| cx.sym(*s)).zip(sol).collect())
+    }
+}
+
+impl Derivation<'_> {
+    /// The model this derivation belongs to.
+    pub fn model(&self) -> &Model {
+        self.model
+    }
+
+    /// Rates with the dependent speeds eliminated, as a closure for
+    /// [`Context::time_derivative`].
+    pub(crate) fn rate_of(&self, s: Symbol) -> Option<Id> {
+        self.constrained_kinematic
+            .iter()
+            .find(|(q, _)| *q == s)
+            .map(|(_, r)| *r)
+    }
+}

@@ -1,0 +1,266 @@
+//! Generalised active forces (eq. (74) of Tu 2020), generalised inertia forces
+//! (eq. (80)) and Kane's equations `Fr + Fr* = 0` in first-order form.
+
+use super::kinematics::Kin;
+use super::{Derivation, Frame, Point, Vector};
+use crate::{Context, Id, Orders, Result, Symbol};
+use std::collections::BTreeMap;
+
+/// Kane's equations `Fr + Fr* = 0`, one per independent speed, full nonlinear, and
+/// their first-order form `M(q) u' = f(q, u, t)`.
+#[derive(Clone, Debug)]
+pub struct KaneEquations {
+    /// The independent speeds, one equation each.
+    pub speeds: Vec<Symbol>,
+    /// Generalised active forces `Fr`.
+    pub active: Vec<Id>,
+    /// Generalised inertia forces `Fr*`.
+    pub inertia: Vec<Id>,
+    /// `M[r][j]`: the coefficient of `u_j'` in `-(Fr + Fr*)`.
+    pub mass: Vec<Vec<Id>>,
+    /// `f[r]`: `Fr + Fr*` with the `u'` terms removed, so that `M u' = f`.
+    pub forcing: Vec<Id>,
+}
+
+/// What is done to velocities, partial velocities and loads before they are
+/// combined: a shift of speeds to their operating values, then truncation.
+pub(crate) struct Stage<'a> {
+    pub(crate) shift: &'a [(Id, Id)],
+    pub(crate) orders: Option<&'a Orders>,
+}
+
+impl Stage<'_> {
+    pub(crate) const IDENTITY: Stage<'static> = Stage {
+        shift: &[],
+        orders: None,
+    };
+
+    pub(crate) fn apply(&self, cx: &mut Context, exprs: &[Id]) -> Result<Vec<Id>> {
+        let shifted = if self.shift.is_empty() {
+            exprs.to_vec()
+        } else {
+            cx.subs_all(exprs, self.shift)?
+        };
+        match self.orders {
+            Some(o) => cx.truncate_all(&shifted, o),
+            None => Ok(shifted),
+        }
+    }
+
+    pub(crate) fn vector(&self, cx: &mut Context, v: &Vector) -> Result<Vector> {
+        if self.shift.is_empty() && self.orders.is_none() {
+            return Ok(v.clone());
+        }
+        v.map(cx, &mut |cx, c| self.apply(cx, c))
+    }
+}
+
+/// A velocity (or angular velocity) after the stage, with its staged partials.
+struct Staged {
+    value: Vector,
+    partials: Vec<Vector>,
+}
+
+/// Fr and Fr* of a derivation. Velocities and angular velocities come from `full`
+/// (constrained, nonlinear); their partials are read off there; then `stage` is
+/// applied to them, accelerations are the derivatives (by `acc`) of the staged
+/// velocities, staged again, and each equation is staged at the end.
+pub(crate) fn generalized_forces(
+    cx: &mut Context,
+    d: &Derivation<'_>,
+    full: &mut Kin<'_>,
+    acc: &mut Kin<'_>,
+    stage: &Stage<'_>,
+) -> Result<(Vec<Id>, Vec<Id>)> {
+    let model = d.model;
+    let frames = &model.frames;
+    let speeds = &d.independent;
+    let n = speeds.len();
+    let mut points: BTreeMap<Point, Staged> = BTreeMap::new();
+    let mut rotations: BTreeMap<Frame, Staged> = BTreeMap::new();
+    let load_pairs = load_substitutions(cx, d)?;
+
+    let mut active: Vec<Vec<Id>> = vec![Vec::new(); n];
+    let mut inertia: Vec<Vec<Id>> = vec![Vec::new(); n];
+
+    for (p, f) in &model.forces {
+        staged_velocity(cx, full, stage, speeds, &mut points, *p)?;
+        let f = f.subs(cx, &load_pairs)?;
+        let f = stage.vector(cx, &f)?;
+        for r in 0..n {
+            let t = f.dot(cx, frames, &points[p].partials[r])?;
+            active[r].push(t);
+        }
+    }
+    for (b, t) in &model.torques {
+        staged_omega(cx, full, stage, speeds, &mut rotations, *b)?;
+        let t = t.subs(cx, &load_pairs)?;
+        let t = stage.vector(cx, &t)?;
+        for r in 0..n {
+            let x = t.dot(cx, frames, &rotations[b].partials[r])?;
+            active[r].push(x);
+        }
+    }
+    for part in &model.particles {
+        staged_velocity(cx, full, stage, speeds, &mut points, part.point)?;
+        let v = points[&part.point].value.clone();
+        let a = acc.dt(cx, &v)?;
+        let a = stage.vector(cx, &a)?;
+        let m = cx.neg(part.mass);
+        let ma = a.scale(cx, m);
+        for r in 0..n {
+            let t = ma.dot(cx, frames, &points[&part.point].partials[r])?;
+            inertia[r].push(t);
+        }
+    }
+    for body in &model.bodies {
+        staged_velocity(cx, full, stage, speeds, &mut points, body.mass_center)?;
+        staged_omega(cx, full, stage, speeds, &mut rotations, body.frame)?;
+        let v = points[&body.mass_center].value.clone();
+        let a = acc.dt(cx, &v)?;
+        let a = stage.vector(cx, &a)?;
+        let m = cx.neg(body.mass);
+        let ma = a.scale(cx, m);
+        let w = rotations[&body.frame].value.clone();
+        let alpha = acc.dt(cx, &w)?;
+        let alpha = stage.vector(cx, &alpha)?;
+        // T* = -(I . alpha + w x (I . w))
+        let ia = body.inertia.dot(cx, frames, &alpha)?;
+        let iw = body.inertia.dot(cx, frames, &w)?;
+        let gyro = w.cross(cx, frames, &iw)?;
+        let sum = ia.add(cx, &gyro);
+        let m1 = cx.int(-1);
+        let torque = sum.scale(cx, m1);
+        for r in 0..n {
+            let t1 = ma.dot(cx, frames, &points[&body.mass_center].partials[r])?;
+            let t2 = torque.dot(cx, frames, &rotations[&body.frame].partials[r])?;
+            inertia[r].push(t1);
+            inertia[r].push(t2);
+        }
+    }
+    let fr: Vec<Id> = active.into_iter().map(|t| cx.sum(t)).collect();
+    let fs: Vec<Id> = inertia.into_iter().map(|t| cx.sum(t)).collect();
+    let fr = finish(cx, stage, &fr)?;
+    let fs = finish(cx, stage, &fs)?;
+    Ok((fr, fs))
+}
+
+/// Truncate (but do not shift again) the assembled sums.
+fn finish(cx: &mut Context, stage: &Stage<'_>, e: &[Id]) -> Result<Vec<Id>> {
+    match stage.orders {
+        Some(o) => cx.truncate_all(e, o),
+        None => Ok(e.to_vec()),
+    }
+}
+
+/// Dependent speeds by their solution and coordinate-rate symbols by the constrained
+/// kinematic equations, for loads written in any of them.
+fn load_substitutions(cx: &mut Context, d: &Derivation<'_>) -> Result<Vec<(Id, Id)>> {
+    let mut pairs = d.dependent_pairs.clone();
+    for &(q, r) in &d.constrained_kinematic {
+        if let Some(ds) = cx.derivative_symbol(q) {
+            pairs.push((cx.sym(ds), r));
+        }
+    }
+    Ok(pairs)
+}
+
+fn staged_velocity(
+    cx: &mut Context,
+    full: &mut Kin<'_>,
+    stage: &Stage<'_>,
+    speeds: &[Symbol],
+    memo: &mut BTreeMap<Point, Staged>,
+    p: Point,
+) -> Result<()> {
+    if memo.contains_key(&p) {
+        return Ok(());
+    }
+    let v = full.velocity(cx, p)?;
+    let staged = stage_with_partials(cx, stage, speeds, &v)?;
+    memo.insert(p, staged);
+    Ok(())
+}
+
+fn staged_omega(
+    cx: &mut Context,
+    full: &mut Kin<'_>,
+    stage: &Stage<'_>,
+    speeds: &[Symbol],
+    memo: &mut BTreeMap<Frame, Staged>,
+    f: Frame,
+) -> Result<()> {
+    if memo.contains_key(&f) {
+        return Ok(());
+    }
+    let w = full.omega(cx, f)?;
+    let staged = stage_with_partials(cx, stage, speeds, &w)?;
+    memo.insert(f, staged);
+    Ok(())
+}
+
+fn stage_with_partials(
+    cx: &mut Context,
+    stage: &Stage<'_>,
+    speeds: &[Symbol],
+    v: &Vector,
+) -> Result<Staged> {
+    let (partials, _) = v.partials(cx, speeds)?;
+    let value = stage.vector(cx, v)?;
+    let partials = partials
+        .iter()
+        .map(|p| stage.vector(cx, p))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Staged { value, partials })
+}
+
+impl Derivation<'_> {
+    /// Kane's equations, full nonlinear: `Fr + Fr* = 0` for each independent speed,
+    /// and the first-order form `M u' = f`.
+    pub fn equations(&self, cx: &mut Context) -> Result<KaneEquations> {
+        let rates = |s: Symbol| self.rate_of(s);
+        let mut full = Kin::new(self.model, &rates, &self.dependent_pairs, true);
+        let mut acc = Kin::new(self.model, &rates, &self.dependent_pairs, true);
+        let (active, inertia) =
+            generalized_forces(cx, self, &mut full, &mut acc, &Stage::IDENTITY)?;
+        let (mass, forcing) = self.first_order(cx, &active, &inertia)?;
+        Ok(KaneEquations {
+            speeds: self.independent.clone(),
+            active,
+            inertia,
+            mass,
+            forcing,
+        })
+    }
+
+    /// Split `Fr + Fr* = 0` into `M u' = f`.
+    pub(crate) fn first_order(
+        &self,
+        cx: &mut Context,
+        active: &[Id],
+        inertia: &[Id],
+    ) -> Result<(Vec<Vec<Id>>, Vec<Id>)> {
+        let accels = self.speed_derivatives(cx)?;
+        let mut mass = Vec::with_capacity(active.len());
+        let mut forcing = Vec::with_capacity(active.len());
+        for (&fr, &fs) in active.iter().zip(inertia) {
+            let (coeffs, rest) = cx.linear_coefficients(fs, &accels)?;
+            mass.push(coeffs.into_iter().map(|c| cx.neg(c)).collect());
+            forcing.push(cx.add(fr, rest));
+        }
+        Ok((mass, forcing))
+    }
+
+    /// The derivative symbols `u'` of the independent speeds.
+    pub(crate) fn speed_derivatives(&self, cx: &mut Context) -> Result<Vec<Symbol>> {
+        self.independent
+            .iter()
+            .map(|&u| {
+                cx.derivative_symbol(u)
+                    .ok_or_else(|| crate::Error::Internal {
+                        what: "speed without a derivative symbol".into(),
+                    })
+            })
+            .collect()
+    }
+}
