@@ -238,8 +238,16 @@ impl Context {
                 }
             }
         }
-        if b.coeff.is_one() && factors.len() == 1 && factors[0].1 == 1 {
-            return Ok(factors[0].0);
+        if factors.len() == 1 && factors[0].1 == 1 {
+            // `k * (x + y)` is the flat sum `k*x + k*y`, the same node `scale` makes,
+            // so a number times a sum has one canonical form whichever way it is built.
+            let f = factors[0].0;
+            if b.coeff.is_one() {
+                return Ok(f);
+            }
+            if matches!(self.nodes[f.index()].node, Node::Add { .. }) {
+                return Ok(self.scale(f, &b.coeff));
+            }
         }
         Ok(self.intern_mul(b.coeff, &factors))
     }

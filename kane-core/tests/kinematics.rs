@@ -204,12 +204,19 @@ fn bad_frames_are_typed_errors() {
     ));
     let mut other_cx = Context::new();
     let mut small = Frames::new(&mut other_cx, "N");
+    // The Newtonian frame of another tree is not a parent here.
     let a = small.rotate(&mut other_cx, "A", n, Axis::Z, one);
-    assert!(a.is_ok());
+    assert!(matches!(a, Err(Error::UnknownFrame { .. })), "{a:?}");
+    let n_small = small.newtonian();
+    assert!(
+        small
+            .rotate(&mut other_cx, "A", n_small, Axis::Z, one)
+            .is_ok()
+    );
     let d = frames.lookup("D").unwrap();
     let v = frames.unit(&cx, d, Axis::X);
     assert!(matches!(
-        v.express_in(&mut other_cx, &small, n),
+        v.express_in(&mut other_cx, &small, n_small),
         Err(Error::UnknownFrame { .. })
     ));
 }

@@ -42,6 +42,20 @@ impl Model {
         Ok(out)
     }
 
+    /// Probe value of every symbol of the context, by symbol index: the operating
+    /// point where one is set, the context's pseudo-random probe elsewhere.
+    pub(crate) fn probe_table(&self, cx: &Context) -> Result<Vec<f64>> {
+        let at = self.operating_probe(cx)?;
+        let mut table = vec![0.0; cx.symbols().count() + 1];
+        for s in cx.symbols() {
+            table[s.index()] = at
+                .iter()
+                .find(|(x, _)| *x == s)
+                .map_or_else(|| cx.probe_value(s), |p| p.1);
+        }
+        Ok(table)
+    }
+
     /// Run the kinematic stage: kinematic differential equations, constraints in
     /// velocity form (configuration constraints differentiated), their classification,
     /// and the dependent speeds solved from them.

@@ -47,6 +47,15 @@ impl Stage<'_> {
         }
     }
 
+    /// The same truncation without the shift, for quantities already shifted (the
+    /// derivatives of staged velocities).
+    fn truncation(&self) -> Stage<'_> {
+        Stage {
+            shift: &[],
+            orders: self.orders,
+        }
+    }
+
     pub(crate) fn vector(&self, cx: &mut Context, v: &Vector) -> Result<Vector> {
         if self.shift.is_empty() && self.orders.is_none() {
             return Ok(v.clone());
@@ -105,7 +114,7 @@ pub(crate) fn generalized_forces(
         staged_velocity(cx, full, stage, speeds, &mut points, part.point)?;
         let v = points[&part.point].value.clone();
         let a = acc.dt(cx, &v)?;
-        let a = stage.vector(cx, &a)?;
+        let a = stage.truncation().vector(cx, &a)?;
         let m = cx.neg(part.mass);
         let ma = a.scale(cx, m);
         for r in 0..n {
@@ -118,12 +127,12 @@ pub(crate) fn generalized_forces(
         staged_omega(cx, full, stage, speeds, &mut rotations, body.frame)?;
         let v = points[&body.mass_center].value.clone();
         let a = acc.dt(cx, &v)?;
-        let a = stage.vector(cx, &a)?;
+        let a = stage.truncation().vector(cx, &a)?;
         let m = cx.neg(body.mass);
         let ma = a.scale(cx, m);
         let w = rotations[&body.frame].value.clone();
         let alpha = acc.dt(cx, &w)?;
-        let alpha = stage.vector(cx, &alpha)?;
+        let alpha = stage.truncation().vector(cx, &alpha)?;
         // T* = -(I . alpha + w x (I . w))
         let ia = body.inertia.dot(cx, frames, &alpha)?;
         let iw = body.inertia.dot(cx, frames, &w)?;

@@ -197,7 +197,9 @@ impl Model {
                     }
                 }
             }
-            let solved = solve_selected(cx, &eqs, &derivs, &unknown)?;
+            let table = self.probe_table(cx)?;
+            let probe = |s: Symbol| table.get(s.index()).copied();
+            let solved = solve_selected(cx, &eqs, &derivs, &unknown, &probe)?;
             rate_of.extend(unknown.iter().copied().zip(solved));
         }
         let order = |p: &(Symbol, Id)| self.coordinates.iter().position(|c| *c == p.0);
@@ -240,13 +242,16 @@ impl Model {
 }
 
 /// Solve equations affine in `unknowns` (there may be more equations than unknowns):
-/// pick a set of independent equations by elimination at the probe point, solve them,
-/// and check that the others hold there too. `coords` name the unknowns in errors.
+/// pick a set of independent equations by elimination at the probe point (the
+/// operating point, so that pivots do not vanish where the model is expanded), solve
+/// them, and check that the others hold at a generic point too. `coords` name the
+/// unknowns in errors.
 fn solve_selected(
     cx: &mut Context,
     eqs: &[(Id, String)],
     unknowns: &[Symbol],
     coords: &[Symbol],
+    probe: &dyn Fn(Symbol) -> Option<f64>,
 ) -> Result<Vec<Id>> {
     let eqs: Vec<&(Id, String)> = eqs.iter().filter(|(e, _)| !cx.is_zero(*e)).collect();
     let mut rows: Vec<(Vec<Id>, Id)> = Vec::with_capacity(eqs.len());
@@ -258,7 +263,7 @@ fn solve_selected(
         .flat_map(|(c, r)| c.iter().copied().chain(std::iter::once(*r)))
         .collect();
     let tape = cx.compile(&flat)?;
-    let vals = tape.eval(&|s| Some(cx.probe_value(s)))?;
+    let vals = tape.eval(probe)?;
     let n = unknowns.len();
     let numeric: Vec<Vec<f64>> = vals.chunks(n + 1).map(<[f64]>::to_vec).collect();
     let chosen = independent_rows(&numeric, n);
@@ -276,7 +281,7 @@ fn solve_selected(
     let b: Vec<Vec<Id>> = chosen.iter().map(|&i| vec![cx.neg(rows[i].1)]).collect();
     let names: Vec<String> = coords.iter().map(|s| cx.name(*s).to_string()).collect();
     let x: Vec<Id> = cx
-        .solve_linear(&a, &b, Some(&names))?
+        .solve_linear_probed(&a, &b, Some(&names), probe)?
         .into_iter()
         .map(|r| r[0])
         .collect();
