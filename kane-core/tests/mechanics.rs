@@ -62,12 +62,14 @@ fn pendulum(cx: &mut Context, n: usize) -> Model {
     model
 }
 
+type Matrices = (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>);
+
 fn second_order_numeric(
     cx: &mut Context,
     d: &Derivation<'_>,
     route: Route,
     named: &[(&str, f64)],
-) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+) -> Matrices {
     let lin = d.linearize(cx, route).unwrap();
     let forms = lin.forms(cx).unwrap();
     let so = forms.second_order.expect("second-order form");
@@ -140,13 +142,7 @@ fn energy(cx: &mut Context, sys: &nlink::NLink) -> Id {
     cx.sum(terms)
 }
 
-fn rk4(
-    rhs: &NonlinearRhs,
-    x: &mut Vec<f64>,
-    h: f64,
-    steps: usize,
-    p: &dyn Fn(Symbol) -> Option<f64>,
-) {
+fn rk4(rhs: &NonlinearRhs, x: &mut [f64], h: f64, steps: usize, p: &dyn Fn(Symbol) -> Option<f64>) {
     let n = x.len();
     for i in 0..steps {
         let t = i as f64 * h;
@@ -176,8 +172,8 @@ fn n_link_cart_conserves_energy() {
         let tape = cx.compile(&[e]).unwrap();
         // State: q0..qn, u0..un.
         let mut x = vec![0.0; 2 * (n + 1)];
-        for k in 1..=n {
-            x[k] = 0.3 * if k % 2 == 0 { -1.0 } else { 1.0 } / k as f64;
+        for (k, xk) in x.iter_mut().enumerate().take(n + 1).skip(1) {
+            *xk = 0.3 * if k % 2 == 0 { -1.0 } else { 1.0 } / k as f64;
         }
         x[n + 1] = 0.2;
         let slots: Vec<Symbol> = sys.q.iter().chain(&sys.u).copied().collect();

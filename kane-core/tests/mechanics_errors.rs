@@ -70,7 +70,7 @@ fn force_at_a_point_without_velocity_is_an_error() {
     let z = cx.zero();
     m.force(marker, Vector::new(n, [one, z, z])).unwrap();
     let d = m.derive(&mut cx).unwrap();
-    let err = d.equations(&mut cx).err().expect("an error");
+    let err = d.equations(&mut cx).expect_err("an error");
     assert_eq!(err, Error::NoVelocity { point: "X".into() });
     assert!(err.to_string().contains("declare its velocity"), "{err}");
 }
@@ -99,7 +99,7 @@ fn operating_point_that_is_not_an_equilibrium_reports_the_residual() {
     m.force(p, Vector::new(n, [z, push, z])).unwrap();
     let d = m.derive(&mut cx).unwrap();
     for route in [Route::Kinematic, Route::Truncation] {
-        let err = d.linearize(&mut cx, route).err().expect("an error");
+        let err = d.linearize(&mut cx, route).expect_err("an error");
         match &err {
             Error::NotEquilibrium { equation, residual } => {
                 assert_eq!(equation, "u");
@@ -169,7 +169,6 @@ fn linearising_without_small_quantities_is_an_error() {
     let d = m.derive(&mut cx).unwrap();
     let err = d
         .linearize(&mut cx, Route::Truncation)
-        .err()
-        .expect("an error");
+        .expect_err("an error");
     assert!(err.to_string().contains("no small quantities"), "{err}");
 }

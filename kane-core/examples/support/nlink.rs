@@ -49,8 +49,8 @@ pub fn nlink(cx: &mut Context, n: usize) -> NLink {
     // Links hang down at q = 0: the rod of link k lies along -y of its frame.
     let mut down = cx.int(-1);
     down = cx.mul(down, li);
-    for k in 1..=n {
-        let qk = cx.sym(q[k]);
+    for (k, &qs) in q.iter().enumerate().skip(1) {
+        let qk = cx.sym(qs);
         let frame = model.rotate(cx, &format!("L{k}"), nf, Axis::Z, qk).unwrap();
         // Rod along -frame.y: at q_k = 0 it hangs along -n2.
         let p = model

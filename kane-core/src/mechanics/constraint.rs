@@ -48,7 +48,8 @@ fn vanishes(cx: &Context, e: Id, scale: &[Id]) -> Result<bool> {
     for k in 0..3 {
         let v = tape.eval(&|s| Some(probe_at(cx, s, k)))?;
         let size = v[1..].iter().fold(1.0f64, |m, x| m.max(x.abs()));
-        if !(v[0].abs() <= 1e-9 * size * size) {
+        // NaN counts as nonzero.
+        if v[0].abs().partial_cmp(&(1e-9 * size * size)) != Some(std::cmp::Ordering::Less) {
             return Ok(false);
         }
     }

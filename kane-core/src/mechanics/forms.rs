@@ -90,10 +90,10 @@ impl Linear {
                 continue;
             }
             let nz: Vec<usize> = (0..n).filter(|&j| !cx.is_zero(row.speeds[j])).collect();
-            if let [j] = nz[..] {
-                if primary[j].is_none() {
-                    primary[j] = Some((k, row.speeds[j]));
-                }
+            if let [j] = nz[..]
+                && primary[j].is_none()
+            {
+                primary[j] = Some((k, row.speeds[j]));
             }
         }
         let is_primary = |k: usize| primary.iter().any(|p| p.is_some_and(|(i, _)| i == k));
@@ -113,12 +113,12 @@ impl Linear {
                 }
                 let mut parts: Vec<(usize, Id)> = Vec::new();
                 let mut integrable = true;
-                for j in 0..n {
-                    if cx.is_zero(row.speeds[j]) {
+                for (&t, prim) in row.speeds.iter().zip(&primary) {
+                    if cx.is_zero(t) {
                         continue;
                     }
-                    match primary[j] {
-                        Some((p, c)) => parts.push((p, cx.div(row.speeds[j], c)?)),
+                    match *prim {
+                        Some((p, c)) => parts.push((p, cx.div(t, c)?)),
                         None => {
                             integrable = false;
                             break;

@@ -96,18 +96,16 @@ pub(crate) fn generalized_forces(
         staged_velocity(cx, full, stage, speeds, &mut points, *p)?;
         let f = f.subs(cx, &load_pairs)?;
         let f = stage.vector(cx, &f)?;
-        for r in 0..n {
-            let t = f.dot(cx, frames, &points[p].partials[r])?;
-            active[r].push(t);
+        for (r, acc_r) in active.iter_mut().enumerate() {
+            acc_r.push(f.dot(cx, frames, &points[p].partials[r])?);
         }
     }
     for (b, t) in &model.torques {
         staged_omega(cx, full, stage, speeds, &mut rotations, *b)?;
         let t = t.subs(cx, &load_pairs)?;
         let t = stage.vector(cx, &t)?;
-        for r in 0..n {
-            let x = t.dot(cx, frames, &rotations[b].partials[r])?;
-            active[r].push(x);
+        for (r, acc_r) in active.iter_mut().enumerate() {
+            acc_r.push(t.dot(cx, frames, &rotations[b].partials[r])?);
         }
     }
     for part in &model.particles {
@@ -117,9 +115,8 @@ pub(crate) fn generalized_forces(
         let a = stage.truncation().vector(cx, &a)?;
         let m = cx.neg(part.mass);
         let ma = a.scale(cx, m);
-        for r in 0..n {
-            let t = ma.dot(cx, frames, &points[&part.point].partials[r])?;
-            inertia[r].push(t);
+        for (r, acc_r) in inertia.iter_mut().enumerate() {
+            acc_r.push(ma.dot(cx, frames, &points[&part.point].partials[r])?);
         }
     }
     for body in &model.bodies {
@@ -140,11 +137,9 @@ pub(crate) fn generalized_forces(
         let sum = ia.add(cx, &gyro);
         let m1 = cx.int(-1);
         let torque = sum.scale(cx, m1);
-        for r in 0..n {
-            let t1 = ma.dot(cx, frames, &points[&body.mass_center].partials[r])?;
-            let t2 = torque.dot(cx, frames, &rotations[&body.frame].partials[r])?;
-            inertia[r].push(t1);
-            inertia[r].push(t2);
+        for (r, acc_r) in inertia.iter_mut().enumerate() {
+            acc_r.push(ma.dot(cx, frames, &points[&body.mass_center].partials[r])?);
+            acc_r.push(torque.dot(cx, frames, &rotations[&body.frame].partials[r])?);
         }
     }
     let fr: Vec<Id> = active.into_iter().map(|t| cx.sum(t)).collect();

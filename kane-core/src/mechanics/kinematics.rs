@@ -293,7 +293,9 @@ fn solve_selected(
         }
         let r = cx.subs(*e, &pairs)?;
         let v = cx.eval(r, &|s| Some(cx.probe_value(s)))?;
-        if !(v.abs() <= 1e-9 * (1.0 + numeric[i].iter().fold(0.0f64, |m, x| m.max(x.abs())))) {
+        let size = 1.0 + numeric[i].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // NaN counts as a violation.
+        if v.abs().partial_cmp(&(1e-9 * size)) != Some(std::cmp::Ordering::Less) {
             return Err(Error::InconsistentKinematics {
                 relation: format!("{what}: {} = 0", cx.to_text_short(r)),
             });

@@ -76,10 +76,10 @@ impl Derivation<'_> {
         for (name, order, syms) in groups {
             let mut all = syms.clone();
             for &s in syms {
-                if model.speeds.contains(&s) || model.coordinates.contains(&s) {
-                    if let Some(d) = cx.derivative_symbol(s) {
-                        all.push(d);
-                    }
+                if (model.speeds.contains(&s) || model.coordinates.contains(&s))
+                    && let Some(d) = cx.derivative_symbol(s)
+                {
+                    all.push(d);
                 }
             }
             orders = orders.group(name, *order, &all);

@@ -17,10 +17,10 @@ fn lookup(
     if let Some(&(_, i)) = slots.iter().find(|(k, _)| *k == s) {
         return x.get(i).copied();
     }
-    if let Some((t, v)) = time {
-        if t == s {
-            return Some(v);
-        }
+    if let Some((t, v)) = time
+        && t == s
+    {
+        return Some(v);
     }
     params(s)
 }

@@ -4,6 +4,9 @@ use super::{Frame, Frames};
 use crate::{Context, Id, Result, Symbol};
 use std::collections::BTreeMap;
 
+/// An operation on the three measure numbers of one part of a vector.
+pub type ComponentMap<'a> = dyn FnMut(&mut Context, &[Id]) -> Result<Vec<Id>> + 'a;
+
 /// A vector as components in one or more frames, kept per frame until expressed.
 /// Frames with all-zero components are not stored; the zero vector stores none.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -36,11 +39,7 @@ impl Vector {
 
     /// Apply `op` to the measure numbers of every part (all three at once, so one
     /// memo can serve them), e.g. truncation or expansion.
-    pub fn map(
-        &self,
-        cx: &mut Context,
-        op: &mut dyn FnMut(&mut Context, &[Id]) -> Result<Vec<Id>>,
-    ) -> Result<Vector> {
+    pub fn map(&self, cx: &mut Context, op: &mut ComponentMap<'_>) -> Result<Vector> {
         let mut out = Vector::zero();
         for (&f, c) in &self.parts {
             let n = op(cx, c)?;
