@@ -118,6 +118,15 @@ pub enum Error {
         /// The zeroth-order residual.
         residual: String,
     },
+    /// Text that does not parse as an expression.
+    Parse {
+        /// The text.
+        text: String,
+        /// Byte offset of the problem.
+        offset: usize,
+        /// What was expected there.
+        expected: String,
+    },
     /// A model declaration that cannot be derived as it stands.
     BadModel {
         /// What is wrong and what to declare instead.
@@ -188,6 +197,14 @@ impl fmt::Display for Error {
                  keeps the residual {residual}"
             ),
             Error::BadModel { reason } => write!(f, "bad model: {reason}"),
+            Error::Parse {
+                text,
+                offset,
+                expected,
+            } => write!(
+                f,
+                "cannot parse `{text}` at byte {offset}: expected {expected}"
+            ),
         }
     }
 }

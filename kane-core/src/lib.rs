@@ -41,6 +41,7 @@ mod linsolve;
 pub mod mechanics;
 mod memo;
 mod node;
+mod parse;
 mod poly;
 mod print;
 mod rational;

@@ -47,8 +47,10 @@ struct FrameData {
     parent: Option<Frame>,
     /// Rows: this frame's unit vectors in the parent's components.
     dcm: Matrix3,
-    /// The simple rotation that made the frame: parent axis and angle.
-    rotation: Option<(Axis, Id)>,
+    /// The simple rotation that made the frame: parent axis, cosine and sine.
+    rotation: Option<(Axis, Id, Id)>,
+    /// The angle, when the rotation was given by one.
+    angle: Option<Id>,
 }
 
 /// The tree of reference frames of one model, rooted at a Newtonian frame.
@@ -72,6 +74,7 @@ impl Frames {
                 parent: None,
                 dcm: [[o, z, z], [z, o, z], [z, z, o]],
                 rotation: None,
+                angle: None,
             }],
         }
     }
@@ -128,9 +131,31 @@ impl Frames {
         self.slot(f).and_then(|i| self.data[i].parent)
     }
 
-    /// The simple rotation that made `f` (parent axis and angle); `None` for the root.
-    pub fn rotation(&self, f: Frame) -> Option<(Axis, Id)> {
+    /// The simple rotation that made `f`: parent axis, cosine and sine of the angle;
+    /// `None` for the root.
+    pub fn rotation(&self, f: Frame) -> Option<(Axis, Id, Id)> {
         self.slot(f).and_then(|i| self.data[i].rotation)
+    }
+
+    /// The rate of the simple rotation that made `f`, `theta' = c s' - s c'` for
+    /// `c = cos(theta)`, `s = sin(theta)` (just `angle'` for a rotation by an angle
+    /// expression).
+    pub(crate) fn rotation_rate(
+        &self,
+        cx: &mut Context,
+        f: Frame,
+        rates: &dyn Fn(Symbol) -> Option<Id>,
+    ) -> Result<Option<(Axis, Id)>> {
+        let Some((axis, c, s)) = self.rotation(f) else {
+            return Ok(None);
+        };
+        if let Some(angle) = self.slot(f).and_then(|i| self.data[i].angle) {
+            return Ok(Some((axis, cx.time_derivative(&[angle], rates)?[0])));
+        }
+        let d = cx.time_derivative(&[c, s], rates)?;
+        let p = cx.mul(c, d[1]);
+        let q = cx.mul(s, d[0]);
+        Ok(Some((axis, cx.sub(p, q))))
     }
 
     /// Every frame of the tree, in declaration order (parents before children).
@@ -149,12 +174,32 @@ impl Frames {
         axis: Axis,
         angle: Id,
     ) -> Result<Frame> {
-        self.check(parent)?;
         cx.check(angle)?;
+        let (c, s) = (cx.cos(angle), cx.sin(angle));
+        let f = self.rotate_cs(cx, name, parent, axis, c, s)?;
+        self.data[f.index as usize].angle = Some(angle);
+        Ok(f)
+    }
+
+    /// A new frame rotated from `parent` about the parent's `axis` by the angle whose
+    /// cosine and sine are `c` and `s` (the caller keeps `c^2 + s^2 = 1`), for angles
+    /// known by their direction cosines, such as a contact point's position round a
+    /// wheel fixed by a tangency condition `sin(theta) = tan(delta) tan(psi)`.
+    pub fn rotate_cs(
+        &mut self,
+        cx: &mut Context,
+        name: &str,
+        parent: Frame,
+        axis: Axis,
+        c: Id,
+        s: Id,
+    ) -> Result<Frame> {
+        self.check(parent)?;
+        cx.check(c)?;
+        cx.check(s)?;
         if self.lookup(name).is_ok() {
             return Err(Error::DuplicateName { name: name.into() });
         }
-        let (c, s) = (cx.cos(angle), cx.sin(angle));
         let ms = cx.neg(s);
         let (z, o) = (cx.zero(), cx.one());
         let dcm = match axis {
@@ -166,7 +211,8 @@ impl Frames {
             name: name.to_string(),
             parent: Some(parent),
             dcm,
-            rotation: Some((axis, angle)),
+            rotation: Some((axis, c, s)),
+            angle: None,
         });
         Ok(self.handle(self.data.len() - 1))
     }
@@ -247,10 +293,9 @@ impl Frames {
         f: Frame,
         rates: &dyn Fn(Symbol) -> Option<Id>,
     ) -> Result<Vector> {
-        match self.data[f.index as usize].rotation {
+        match self.rotation_rate(cx, f, rates)? {
             None => Ok(Vector::zero()),
-            Some((axis, angle)) => {
-                let rate = cx.time_derivative(&[angle], rates)?[0];
+            Some((axis, rate)) => {
                 let mut c = [cx.zero(); 3];
                 c[axis.index()] = rate;
                 Ok(Vector::new(f, c))

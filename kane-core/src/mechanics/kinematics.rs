@@ -70,10 +70,10 @@ impl<'a> Kin<'a> {
     /// `w_parent/N + angle' * axis`, ignoring a declaration on `f` itself.
     pub(crate) fn chain_omega(&mut self, cx: &mut Context, f: Frame) -> Result<Vector> {
         let frames = &self.model.frames;
-        match (frames.parent(f), frames.rotation(f)) {
-            (Some(p), Some((axis, angle))) => {
+        let rotation = frames.rotation_rate(cx, f, self.rates)?;
+        match (frames.parent(f), rotation) {
+            (Some(p), Some((axis, rate))) => {
                 let parent = self.omega(cx, p)?;
-                let rate = cx.time_derivative(&[angle], self.rates)?[0];
                 let mut c = [cx.zero(); 3];
                 c[axis.index()] = rate;
                 Ok(parent.add(cx, &Vector::new(f, c)))

@@ -222,6 +222,20 @@ impl Model {
         self.frames.rotate(cx, name, parent, axis, angle)
     }
 
+    /// A frame rotated from `parent` about the parent's `axis` by the angle of cosine
+    /// `c` and sine `s` (see [`Frames::rotate_cs`]).
+    pub fn rotate_cs(
+        &mut self,
+        cx: &mut Context,
+        name: &str,
+        parent: Frame,
+        axis: Axis,
+        c: Id,
+        s: Id,
+    ) -> Result<Frame> {
+        self.frames.rotate_cs(cx, name, parent, axis, c, s)
+    }
+
     /// Declare the angular velocity of `frame` in the Newtonian frame in terms of the
     /// speeds (eq. (5)). The kinematic differential equations follow from it.
     pub fn angular_velocity_is(&mut self, frame: Frame, w: Vector) -> Result<()> {

@@ -1,0 +1,255 @@
+//! The Tu (2020) wheelset through the library API (kane-core alone, no macro): both
+//! linearisation routes, both contact models, and the generated equations against the
+//! printed (86)-(87), term by term.
+
+use kane_core::mechanics::{Derivation, Integrability, Linear, Route, StateMatrix};
+use kane_core::{Context, Id, Symbol};
+
+#[path = "../examples/support/wheelset.rs"]
+mod wheelset;
+use wheelset::{Contact, paper_parameters, wheelset};
+
+fn names(cx: &Context, s: &[Symbol]) -> Vec<String> {
+    s.iter().map(|x| cx.name(*x).to_string()).collect()
+}
+
+fn linear_pair(cx: &mut Context, d: &Derivation<'_>) -> (Linear, Linear) {
+    let a = d.linearize(cx, Route::Kinematic).unwrap();
+    let b = d.linearize(cx, Route::Truncation).unwrap();
+    for (x, y) in a.equations.iter().zip(&b.equations) {
+        let e = cx.sub(*x, *y);
+        let e = cx.expand(e).unwrap();
+        assert!(cx.is_zero(e), "routes differ by {}", cx.to_text(e));
+    }
+    (a, b)
+}
+
+/// Right-hand sides of `M u' = rhs` (the printed form of (86)-(87)).
+fn rhs(cx: &mut Context, lin: &Linear) -> Vec<Id> {
+    let accels: Vec<Id> = lin
+        .speeds
+        .iter()
+        .map(|u| {
+            let d = cx.derivative_symbol(*u).unwrap();
+            cx.sym(d)
+        })
+        .collect();
+    lin.equations
+        .iter()
+        .zip(&lin.mass)
+        .map(|(&e, row)| {
+            let mut parts = vec![e];
+            for (&m, &a) in row.iter().zip(&accels) {
+                parts.push(cx.mul(m, a));
+            }
+            cx.sum(parts)
+        })
+        .collect()
+}
+
+/// Printed eq. (86) and (87): I1 u3' = ..., m u5' = ... (transcriptions).
+const PRINTED_86: &str = "-(2/V*(f22 + a^2*f33) + c_psi)*u3 \
+    + (2*f12/V*(1 + lambda/a*r0) - lambda*I2/(a*r0)*V)*u5 - (2*f12 + k_psi)*psi \
+    - 2*lambda*a/r0*f33*y";
+const PRINTED_87: &str = "-(2*f12/V*(1 + lambda/a*r0) - lambda*I2/(a*r0)*V)*u3 \
+    - (2*f11/V*(1 + lambda/a*r0) + 2*c_y)*u5 + 2*f11*(1 + lambda/a*r0)*psi - 2*k_y*y \
+    - W_A*phi";
+
+fn differences(cx: &mut Context, lin: &Linear) -> Vec<String> {
+    let got = rhs(cx, lin);
+    let printed = [cx.parse(PRINTED_86).unwrap(), cx.parse(PRINTED_87).unwrap()];
+    got.iter()
+        .zip(printed)
+        .map(|(&g, p)| {
+            let d = cx.sub(g, p);
+            let d = cx.expand(d).unwrap();
+            cx.to_text(d)
+        })
+        .collect()
+}
+
+#[test]
+fn tangency_contact_derives_eq_40_and_integrates_roll() {
+    let mut cx = Context::new();
+    let w = wheelset(&mut cx, Contact::Tangency);
+    let d = w.model.derive(&mut cx).unwrap();
+    assert_eq!(names(&cx, &d.independent), ["u3", "u5"]);
+    let (lin, _) = linear_pair(&mut cx, &d);
+    let dep: Vec<String> = lin
+        .dependent
+        .iter()
+        .map(|(u, e)| format!("{} = {}", cx.name(*u), cx.to_text(*e)))
+        .collect();
+    // Eq. (40) with (13): u1 = lambda u5 / a, u2 = V/r0, u4 = V; u6 = phi u5 is second order.
+    assert_eq!(dep, ["u1 = lambda*u5/a", "u2 = V/r0", "u4 = V", "u6 = 0"]);
+    let forms = lin.forms(&mut cx).unwrap();
+    assert_eq!(names(&cx, &forms.coordinates), ["y", "psi"]);
+    let integrated: Vec<String> = forms
+        .integrated
+        .iter()
+        .map(|(q, e)| format!("{} = {}", cx.name(*q), cx.to_text(*e)))
+        .collect();
+    assert_eq!(integrated, ["phi = lambda*y/a"], "eq. (89)");
+}
+
+#[test]
+fn literal_contact_keeps_the_v_psi_term_of_eq_26() {
+    let mut cx = Context::new();
+    let w = wheelset(&mut cx, Contact::Literal);
+    let d = w.model.derive(&mut cx).unwrap();
+    let (lin, _) = linear_pair(&mut cx, &d);
+    let u1 = cx.to_text(lin.dependent[0].1);
+    assert_eq!(u1, "lambda*u5/a - V*lambda*psi/a");
+    let forms = lin.forms(&mut cx).unwrap();
+    // Roll is not integrable: it stays a state with its own first-order equation.
+    assert_eq!(names(&cx, &forms.coordinates), ["y", "psi", "phi"]);
+    assert!(forms.integrated.is_empty());
+    assert!(forms.second_order.is_none());
+}
+
+#[test]
+fn constraints_are_classified() {
+    let mut cx = Context::new();
+    let w = wheelset(&mut cx, Contact::Tangency);
+    let d = w.model.derive(&mut cx).unwrap();
+    let kinds: Vec<(String, Integrability)> = d
+        .constraints
+        .iter()
+        .map(|c| (c.name.clone(), c.integrability))
+        .collect();
+    // (13) and (15) integrate to x = V t and spin = V t / r0 (the paper calls (15)
+    // nonholonomic); the contact conditions (22)-(23) fail the Frobenius test.
+    assert_eq!(
+        kinds,
+        [
+            ("(13) u4 = V".to_string(), Integrability::Integrable),
+            ("(15) spin' = V/r0".to_string(), Integrability::Integrable),
+            ("(22) v_P . l3 = 0".to_string(), Integrability::Nonholonomic),
+            ("(23) v_Q . r3 = 0".to_string(), Integrability::Nonholonomic),
+        ]
+    );
+}
+
+/// The generated equations differ from the printed (86)-(87) in exactly these terms
+/// (generated minus printed, right-hand sides of `I1 u3' = ...` and `m u5' = ...`).
+#[test]
+fn generated_minus_printed_86_87_is_pinned() {
+    let mut cx = Context::new();
+    let w = wheelset(&mut cx, Contact::Tangency);
+    let d = w.model.derive(&mut cx).unwrap();
+    let (lin, _) = linear_pair(&mut cx, &d);
+    assert_eq!(
+        differences(&mut cx, &lin),
+        [
+            // Yaw gravitational stiffness: the centre drops by a*lambda*psi^2/2 when a
+            // coned wheelset yaws on knife-edge rails, so W_A works through u6.
+            "W_A*a*lambda*psi",
+            // Lateral creep damping: (76) with (64)-(65) gives -2 f11 (1 + lambda r0/a)^2
+            // u5/V, whose first-order part has 2 lambda r0/a; the print has one factor.
+            "-2*f11*lambda*r0*u5/(V*a)",
+        ]
+    );
+}
+
+fn max_real_part(a: &nalgebra::DMatrix<f64>) -> f64 {
+    a.complex_eigenvalues()
+        .iter()
+        .map(|l| l.re)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    assert!(f(lo) < 0.0 && f(hi) > 0.0);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn critical_speeds_generated_and_printed() {
+    let params = paper_parameters();
+    let mut cx = Context::new();
+    let w = wheelset(&mut cx, Contact::Tangency);
+    let d = w.model.derive(&mut cx).unwrap();
+    let lin = d.linearize(&mut cx, Route::Truncation).unwrap();
+    let forms = lin.forms(&mut cx).unwrap();
+    let sm = StateMatrix::new(&cx, &forms).unwrap();
+    let at = |v: f64| {
+        let cx = &cx;
+        let params = &params;
+        sm.at(&move |s: Symbol| {
+            let n = cx.name(s);
+            if n == "V" {
+                return Some(v);
+            }
+            params.iter().find(|p| p.0 == n).map(|p| p.1)
+        })
+        .unwrap()
+    };
+    let v_gen = bisect(&|v| max_real_part(&at(v)), 10.0, 150.0);
+    // The printed matrices of eq. (93), transcribed, as M x'' + C x' + K x = 0 in
+    // (psi, y).
+    let printed = |v: f64| {
+        let get = |n: &str| params.iter().find(|p| p.0 == n).unwrap().1;
+        let (a, r0, l, m, i1, i2) = (
+            get("a"),
+            get("r0"),
+            get("lambda"),
+            get("m"),
+            get("I1"),
+            get("I2"),
+        );
+        let (f11, f12, f22, f33) = (get("f11"), get("f12"), get("f22"), get("f33"));
+        let (ky, cy, kpsi, cpsi, wa) = (
+            get("k_y"),
+            get("c_y"),
+            get("k_psi"),
+            get("c_psi"),
+            get("W_A"),
+        );
+        let g = 1.0 + l / a * r0;
+        let csp = -(2.0 * f12 / v * g - l * v / (a * r0) * i2);
+        let mm = nalgebra::Matrix2::new(i1, 0.0, 0.0, m);
+        let cc = nalgebra::Matrix2::new(
+            2.0 / v * (f22 + a * a * f33) + cpsi,
+            csp,
+            -csp,
+            2.0 * f11 / v * g + 2.0 * cy,
+        );
+        let kk = nalgebra::Matrix2::new(
+            2.0 * f12 + kpsi,
+            2.0 * l * a / r0 * f33,
+            -2.0 * f11 * g,
+            2.0 * ky + l / a * wa,
+        );
+        let mi = mm.try_inverse().unwrap();
+        let mut s = nalgebra::DMatrix::zeros(4, 4);
+        s[(0, 2)] = 1.0;
+        s[(1, 3)] = 1.0;
+        let mk = -(mi * kk);
+        let mc = -(mi * cc);
+        for i in 0..2 {
+            for j in 0..2 {
+                s[(2 + i, j)] = mk[(i, j)];
+                s[(2 + i, 2 + j)] = mc[(i, j)];
+            }
+        }
+        s
+    };
+    let v_printed = bisect(&|v| max_real_part(&printed(v)), 10.0, 150.0);
+    let kmh = |v: f64| v * 3.6;
+    eprintln!(
+        "critical speed: generated {:.2} km/h, printed (93) {:.2} km/h (paper: 164.5)",
+        kmh(v_gen),
+        kmh(v_printed)
+    );
+    // The printed matrices reproduce the paper's Routh result.
+    assert!((kmh(v_printed) - 164.5).abs() < 0.1, "{}", kmh(v_printed));
+    assert!(v_gen > 10.0 && v_gen < 150.0);
+}
