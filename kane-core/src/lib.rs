@@ -9,6 +9,9 @@
 //! integer powers, `sin`, `cos`, `tan` and `sqrt`. Every operation walks the DAG
 //! iteratively in id order and memoises per node.
 //!
+//! The [`analysis`] module is the numeric runtime: state matrices, eigenvalues and
+//! modes over nalgebra matrices, and critical speeds by eigenvalues or Routh–Hurwitz.
+//!
 //! ```
 //! use kane_core::{Context, Orders, Role};
 //! let mut cx = Context::new();
@@ -29,6 +32,7 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod analysis;
 mod build;
 mod collect;
 mod context;
