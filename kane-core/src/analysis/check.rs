@@ -43,6 +43,17 @@ pub(crate) fn finite(a: &DMatrix<f64>, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// A [`AnalysisError::NotFinite`] unless `x` is finite.
+pub(crate) fn finite_scalar(x: f64, what: &str) -> Result<()> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(AnalysisError::NotFinite {
+            what: format!("the {what} is {x}"),
+        })
+    }
+}
+
 /// Largest absolute entry.
 pub(crate) fn max_abs(a: &DMatrix<f64>) -> f64 {
     a.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
