@@ -5,17 +5,27 @@
 //! speed `v`. This module works on the numbers: it assembles the state matrix `A`
 //! of `x' = A x` ([`state_matrix_second_order`], [`state_matrix_kinematic`],
 //! [`state_matrix_first_order`]), computes its [`eigenvalues`], [`modes`] and
-//! [`mode_shape`]s.
+//! [`mode_shape`]s, and finds the speed at which stability changes from the
+//! eigenvalues ([`critical_speed`]).
+//!
+//! Relative tolerances refer to the spectral scale of the state matrix
+//! ([`spectral_scale`]); roots within the threshold of [`Tolerance`] of the imaginary
+//! axis count as not growing, so a marginally stable, conservative system is stable.
 
 mod check;
+mod critical;
 mod error;
 mod modes;
+mod options;
 mod scale;
+mod search;
 mod shape;
 mod state;
 
+pub use critical::critical_speed;
 pub use error::{AnalysisError, Result};
 pub use modes::{Mode, eigenvalues, leading_eigenvalue, max_real_part, modes};
+pub use options::{CriticalSpeedOptions, Crossing, Direction, Tolerance};
 pub use scale::spectral_scale;
 pub use shape::mode_shape;
 pub use state::{state_matrix_first_order, state_matrix_kinematic, state_matrix_second_order};
