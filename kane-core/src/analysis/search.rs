@@ -19,6 +19,11 @@ impl Bracket {
         self.lo + (self.hi - self.lo) / 2.0
     }
 
+    /// The end where the verdict is *stable*.
+    pub fn stable_end(&self) -> f64 {
+        if self.unstable_lo { self.hi } else { self.lo }
+    }
+
     /// The end where the verdict is *unstable*.
     pub fn unstable_end(&self) -> f64 {
         if self.unstable_lo { self.lo } else { self.hi }
