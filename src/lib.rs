@@ -1,10 +1,22 @@
 //! # kane
 //!
 //! Equations of motion of multibody systems by Kane's method, derived and linearised at
-//! compile time. This facade re-exports the symbolic engine ([`core`]) and the
-//! `model!` macro.
+//! compile time. This facade re-exports the symbolic engine ([`core`]), the
+//! [`model!`] macro, and the runtime the generated code uses: [`Equation`] texts and
+//! the [`LinearModel`] trait that analysis code is generic over.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+mod equation;
+mod linear_model;
+
+pub use equation::Equation;
 pub use kane_core as core;
 pub use kane_derive::model;
+pub use linear_model::LinearModel;
+
+/// Paths the generated code uses; not part of the public API.
+#[doc(hidden)]
+pub mod __private {
+    pub use nalgebra;
+}

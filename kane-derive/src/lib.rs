@@ -1,24 +1,91 @@
-//! The `kane::model!` procedural macro (in development: the model grammar arrives with
-//! the macro issue; today the macro reports that clearly instead of expanding).
+//! # `kane::model!`
+//!
+//! Declare a multibody model in one block; at compile time kane-core derives Kane's
+//! equations, linearises them (by Kane's kinematic route *and* by truncating the full
+//! nonlinear equations, which must agree), reduces them to a state, and this macro
+//! emits plain Rust over nalgebra: a parameter struct, matrix and right-hand-side
+//! functions, the equations as text and LaTeX, and an implementation of
+//! `kane::LinearModel`. The macro does no mechanics itself.
+//!
+//! ## Grammar
+//!
+//! ```text
+//! /// doc comment of the generated struct
+//! pub model Name {
+//!     parameters { /// doc
+//!                  a: "m", b, ... }            // constants; optional unit string
+//!     /// doc
+//!     speed V: "m/s";                          // the operating-point parameter (argument `speed`)
+//!     time t;                                  // the time symbol, if forces use it
+//!     newtonian N;                             // optional: the Newtonian frame (default N, origin O)
+//!     coordinates { x, y, psi, ... }
+//!     speeds { u1, u2, ... }
+//!     frame A = N.rotate(z, psi);              // simple rotation about a parent axis
+//!     frame C = B.rotate_cs(y, cosine, sine);  // rotation given by its direction cosines
+//!     ang_vel(D) = u1*B.x + u2*B.y + u3*B.z;   // speeds defined through an angular velocity
+//!     point G = O + x*N.x + y*N.y;             // a point by position from another point
+//!     vel(G) = u4*N.x + u5*N.y;                // speeds defined through a velocity
+//!     rate(q) = u;                             // or directly: q' = u
+//!     point P on D = G + a*B.y - r0*B.z;       // a material point of frame D (two-point theorem)
+//!     let xi = dot(vel(P), l.x) / V;           // named scalar or vector quantities
+//!     body disc { frame: D, center: G, mass: m, inertia: principal(B, I1, I2, I1) }
+//!     particle bob { point: P, mass: m }
+//!     force(P) = -f*l.x;                       // a force at a point (adds up)
+//!     torque(D) = -k*psi*N.z;                  // a torque on a frame (adds up)
+//!     constraint "(22) contact": dot(vel(P), l.z) == 0;   // velocity constraint
+//!     holonomic "height": z - r0 == 0;                    // configuration constraint
+//!     independent { u3, u5 }                   // the other speeds are dependent
+//!     small { states: 1 [psi, y, u3, u5], lambda: 1 [lambda] }
+//!     operating { u2 = Omega }                 // nonzero operating values of speeds
+//!     emit { second_order, state_matrix, nonlinear }      // default: all that exist
+//! }
+//! ```
+//!
+//! Expressions are Rust syntax over names: numbers, `+ - * /`, unary minus, unit
+//! vectors `F.x` (`F.y`, `F.z`), `sin cos tan sqrt`, `pow(x, n)` (Rust's `^` binds
+//! looser than `+`, so it is refused), `dot(a, b)`, `cross(a, b)`, `mag(v)`,
+//! `vel(P)` (the velocity of a point, in all the speeds), `ang_vel(F)`, `der(q)`
+//! (the rate symbol `q'`).
+//!
+//! ## Generated items
+//!
+//! For `pub model Wheelset { ... }`:
+//!
+//! - `pub struct Wheelset { pub a: f64, ... }`, one documented field per parameter;
+//! - `Wheelset::STATE_NAMES` and `Wheelset::EQUATIONS` (`[kane::Equation; n]`: every
+//!   kinematic equation, dependent speed, linear first-order equation, state rate,
+//!   integrated constraint and second-order equation, as text and LaTeX);
+//! - `fn state_matrix(&self, speed) -> Result<SMatrix<f64, S, S>, kane::core::Error>`;
+//! - `fn mass_matrix`, `damping_matrix`, `stiffness_matrix(&self, speed) -> SMatrix`
+//!   (when the speeds are coordinate rates to first order);
+//! - `fn rhs(&self, speed, t, &SVector) -> Result<SVector, _>`: the nonlinear equations;
+//! - `impl kane::LinearModel for Wheelset`.
+//!
+//! The equations are repeated in each function's doc comment, so `cargo expand` and
+//! rustdoc show them.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+mod ast;
+mod emit;
+mod lower;
+mod parse;
+mod value;
+
 use proc_macro::TokenStream;
 
-/// Declare a multibody model. Not implemented yet: every use is a compile error that
-/// says so, spanned on the invocation.
+/// Declare a multibody model; see the crate documentation for the grammar.
 #[proc_macro]
 pub fn model(input: TokenStream) -> TokenStream {
-    let input = proc_macro2::TokenStream::from(input);
-    let span = input
-        .clone()
-        .into_iter()
-        .next()
-        .map_or_else(proc_macro2::Span::call_site, |t| t.span());
-    syn::Error::new(
-        span,
-        "kane::model! is not implemented yet in this version of kane",
-    )
-    .to_compile_error()
-    .into()
+    expand(input.into()).into()
+}
+
+/// The macro as a function on `proc_macro2` tokens (unit-testable).
+fn expand(input: proc_macro2::TokenStream) -> proc_macro2::TokenStream {
+    let run = || -> syn::Result<proc_macro2::TokenStream> {
+        let decl: ast::ModelDecl = syn::parse2(input)?;
+        let lowered = lower::lower(decl)?;
+        emit::emit(lowered)
+    };
+    run().unwrap_or_else(syn::Error::into_compile_error)
 }

@@ -1,0 +1,142 @@
+//! The parsed declaration of a model, with spans kept for error messages.
+
+use proc_macro2::Span;
+use syn::{Expr, Ident, LitStr, Visibility};
+
+/// One `model Name { ... }` block.
+pub struct ModelDecl {
+    /// Doc comments on the model.
+    pub docs: Vec<String>,
+    /// Visibility of the generated items.
+    pub vis: Visibility,
+    /// The model's (and the generated struct's) name.
+    pub name: Ident,
+    /// The statements, in order.
+    pub items: Vec<Item>,
+}
+
+/// A name with its doc comments and optional unit.
+pub struct Named {
+    /// Doc comments.
+    pub docs: Vec<String>,
+    /// The name.
+    pub name: Ident,
+    /// The unit, as written after `:` (`a: "m"`).
+    pub unit: Option<LitStr>,
+}
+
+/// A group of small quantities: `states: 1 [psi, y]`.
+pub struct SmallGroup {
+    /// The group's name.
+    pub name: Ident,
+    /// The order kept.
+    pub order: u32,
+    /// Span of the order literal.
+    pub order_span: Span,
+    /// Its symbols.
+    pub symbols: Vec<Ident>,
+}
+
+/// What an assignment statement declares.
+pub enum Target {
+    /// `ang_vel(F) = ...`: the angular velocity of frame `F` in the Newtonian frame.
+    AngVel(Ident),
+    /// `vel(P) = ...`: the velocity of point `P`.
+    Vel(Ident),
+    /// `rate(q) = ...`: a kinematic differential equation `q' = ...`.
+    Rate(Ident),
+    /// `force(P) = ...`: a force applied at `P`.
+    Force(Ident),
+    /// `torque(F) = ...`: a torque on the rigid frame `F`.
+    Torque(Ident),
+}
+
+/// A constraint declaration.
+pub struct ConstraintDecl {
+    /// `true` for `holonomic` (a configuration constraint).
+    pub holonomic: bool,
+    /// Its label.
+    pub label: String,
+    /// Span of the label.
+    pub label_span: Span,
+    /// Left side.
+    pub lhs: Expr,
+    /// Right side.
+    pub rhs: Expr,
+}
+
+/// A statement of the model block.
+pub enum Item {
+    /// `parameters { a, b: "m", ... }`.
+    Parameters(Vec<Named>),
+    /// `speed V;`: the operating-point parameter the analysis sweeps.
+    Speed(Named),
+    /// `time t;`.
+    Time(Ident),
+    /// `newtonian N;` (default `N`, with origin `O`).
+    Newtonian(Ident),
+    /// `coordinates { ... }`.
+    Coordinates(Vec<Named>),
+    /// `speeds { ... }`.
+    Speeds(Vec<Named>),
+    /// `frame A = N.rotate(z, psi);` or `frame l0 = B.rotate_cs(y, c, s);`.
+    Frame {
+        /// The new frame.
+        name: Ident,
+        /// The rotation expression.
+        expr: Expr,
+    },
+    /// `point G = O + x*N.x;` or `point P on D = G + a*B.y;`.
+    Point {
+        /// The new point.
+        name: Ident,
+        /// The frame it is a material point of, for `on`.
+        on: Option<Ident>,
+        /// `Base + vector`.
+        expr: Expr,
+    },
+    /// `let name = expr;`: a named scalar or vector.
+    Let {
+        /// The name.
+        name: Ident,
+        /// Its value.
+        expr: Expr,
+    },
+    /// `vel(G) = ...;` and the other assignment forms.
+    Assign {
+        /// What is declared.
+        target: Target,
+        /// Span of the whole left side.
+        span: Span,
+        /// The value.
+        expr: Expr,
+    },
+    /// `body name { frame: D, center: G, mass: m, inertia: principal(B, I1, I2, I3) }`.
+    Body {
+        /// The body's name.
+        name: Ident,
+        /// `field: value` pairs.
+        fields: Vec<(Ident, Expr)>,
+        /// Span of the braces.
+        span: Span,
+    },
+    /// `particle name { point: P, mass: m }`.
+    Particle {
+        /// The particle's name.
+        name: Ident,
+        /// `field: value` pairs.
+        fields: Vec<(Ident, Expr)>,
+        /// Span of the braces.
+        span: Span,
+    },
+    /// `constraint label: lhs == rhs;` or `holonomic label: lhs == rhs;`.
+    Constraint(ConstraintDecl),
+    /// `independent { u3, u5 }`.
+    Independent(Vec<Ident>),
+    /// `small { states: 1 [..], lambda: 1 [lambda] }`.
+    Small(Vec<SmallGroup>),
+    /// `operating { u2 = V/r0 }`: nonzero operating values of speeds.
+    Operating(Vec<(Ident, Expr)>),
+    /// `emit { second_order, state_matrix, nonlinear }`.
+    Emit(Vec<Ident>),
+}

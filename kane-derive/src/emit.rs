@@ -1,0 +1,549 @@
+//! Generating the Rust items of a lowered model: kane-core derives Kane's equations,
+//! linearises them by both routes (which must agree), forms the linear equations, and
+//! this module turns them into nalgebra functions, equation texts and docs.
+
+use crate::lower::Lowered;
+use kane_core::mechanics::{Derivation, Route};
+use kane_core::{Context, Id, Symbol};
+use proc_macro2::{Span, TokenStream};
+use quote::{format_ident, quote};
+
+/// One labelled equation: label, text, LaTeX.
+struct Eq {
+    label: String,
+    text: String,
+    latex: String,
+}
+
+fn fail(span: Span, what: &str, e: kane_core::Error) -> syn::Error {
+    syn::Error::new(span, format!("{what}: {e}"))
+}
+
+/// How each symbol reads in a generated function body.
+struct Symbols<'a> {
+    cx: &'a Context,
+    params: &'a [Symbol],
+    speed: Option<Symbol>,
+    time: Option<Symbol>,
+    state: &'a [Symbol],
+}
+
+impl Symbols<'_> {
+    fn source(&self, s: Symbol) -> String {
+        if Some(s) == self.speed {
+            return "speed".into();
+        }
+        if Some(s) == self.time {
+            return "t".into();
+        }
+        if let Some(i) = self.state.iter().position(|&x| x == s) {
+            return format!("x[{i}]");
+        }
+        if self.params.contains(&s) {
+            return format!("self.{}", self.cx.name(s));
+        }
+        // Unreachable for a checked model: every free symbol is one of the above.
+        format!("__kane_unbound_{}", kane_core::identifier(self.cx.name(s)))
+    }
+}
+
+/// Code for a set of expressions: the `let` bindings and one expression per entry.
+fn code(
+    cx: &Context,
+    exprs: &[Id],
+    syms: &Symbols<'_>,
+    span: Span,
+) -> syn::Result<(TokenStream, Vec<TokenStream>)> {
+    let src = cx
+        .to_rust_source(exprs, &|s| syms.source(s))
+        .map_err(|e| fail(span, "cannot emit Rust", e))?;
+    if src.bindings.contains("__kane_unbound")
+        || src.outputs.iter().any(|o| o.contains("__kane_unbound"))
+    {
+        let free = cx.free_symbols(exprs);
+        let names: Vec<&str> = free
+            .iter()
+            .filter(|s| syms.source(**s).starts_with("__kane_unbound"))
+            .map(|s| cx.name(*s))
+            .collect();
+        return Err(syn::Error::new(
+            span,
+            format!(
+                "the linearised equations still contain {}: declare them small, or as \
+                 parameters, or give them an operating value",
+                names.join(", ")
+            ),
+        ));
+    }
+    let lex = |s: &str| -> syn::Result<TokenStream> {
+        s.parse().map_err(|e| {
+            syn::Error::new(span, format!("internal: generated Rust does not lex: {e}"))
+        })
+    };
+    Ok((
+        lex(&src.bindings)?,
+        src.outputs
+            .iter()
+            .map(|o| lex(o))
+            .collect::<syn::Result<_>>()?,
+    ))
+}
+
+fn matrix_ty(r: usize, c: usize) -> TokenStream {
+    quote!(::kane::__private::nalgebra::SMatrix<f64, #r, #c>)
+}
+
+/// `SMatrix::from_row_slice(&[...])` of the given outputs.
+fn matrix_value(r: usize, c: usize, outs: &[TokenStream]) -> TokenStream {
+    let ty = matrix_ty(r, c);
+    quote!(<#ty>::from_row_slice(&[#(#outs),*]))
+}
+
+fn doc_block(title: &str, eqs: &[&Eq]) -> TokenStream {
+    let mut lines = vec![title.to_string(), String::new(), "```text".to_string()];
+    for e in eqs {
+        lines.push(e.text.clone());
+    }
+    lines.push("```".to_string());
+    let docs = lines.iter().map(|l| format!(" {l}"));
+    quote!(#(#[doc = #docs])*)
+}
+
+/// Derive, linearise (both routes, cross-checked) and emit.
+pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
+    let span = low.name.span();
+    let env = &mut low.env;
+    let cx = &mut env.cx;
+    let d: Derivation<'_> = env
+        .model
+        .derive(cx)
+        .map_err(|e| fail(span, "cannot derive the model", e))?;
+    let lin = d
+        .linearize(cx, Route::Truncation)
+        .map_err(|e| fail(span, "cannot linearise the model", e))?;
+    let check = d.linearize(cx, Route::Kinematic).map_err(|e| {
+        fail(
+            span,
+            "cannot linearise the model by Kane's kinematic route",
+            e,
+        )
+    })?;
+    for (a, b) in lin.equations.iter().zip(&check.equations) {
+        let diff = cx.sub(*a, *b);
+        let diff = cx
+            .expand(diff)
+            .map_err(|e| fail(span, "cannot compare the routes", e))?;
+        if !cx.is_zero(diff) {
+            return Err(syn::Error::new(
+                span,
+                format!(
+                    "internal: the two linearisation routes disagree by {} (please report)",
+                    cx.to_text_short(diff)
+                ),
+            ));
+        }
+    }
+    let forms = lin
+        .forms(cx)
+        .map_err(|e| fail(span, "cannot form the linear equations", e))?;
+    let nonlinear = if low.emit.nonlinear {
+        Some(
+            d.equations(cx)
+                .map_err(|e| fail(span, "cannot derive the nonlinear equations", e))?,
+        )
+    } else {
+        None
+    };
+
+    let params: Vec<Symbol> = low.params.iter().map(|p| p.1).collect();
+    let speed = low.speed.as_ref().map(|s| s.1);
+    let time = cx.lookup("t").ok();
+    let mut eqs: Vec<Eq> = Vec::new();
+    let name_of = |cx: &Context, s: Symbol| cx.name(s).to_string();
+
+    // Kinematic differential equations and dependent speeds (nonlinear).
+    for (q, r) in &d.kinematic {
+        eqs.push(Eq {
+            label: format!("kinematic {}", name_of(cx, *q)),
+            text: format!("{}' = {}", cx.name(*q), cx.to_text(*r)),
+            latex: format!(
+                "\\dot{{{}}} = {}",
+                kane_core::latex_name(cx.name(*q)),
+                cx.to_latex(*r)
+            ),
+        });
+    }
+    for (u, r) in &lin.dependent {
+        eqs.push(Eq {
+            label: format!("dependent {} (linear)", name_of(cx, *u)),
+            text: format!("{} = {}", cx.name(*u), cx.to_text(*r)),
+            latex: format!(
+                "{} = {}",
+                kane_core::latex_name(cx.name(*u)),
+                cx.to_latex(*r)
+            ),
+        });
+    }
+    let first_order_start = eqs.len();
+    let accel: Vec<Id> = forms
+        .speeds
+        .iter()
+        .map(|u| {
+            let d = cx.derivative_symbol(*u).expect("speeds have derivatives");
+            cx.sym(d)
+        })
+        .collect();
+    let speed_ids: Vec<Id> = forms.speeds.iter().map(|u| cx.sym(*u)).collect();
+    let coord_ids: Vec<Id> = forms.coordinates.iter().map(|q| cx.sym(*q)).collect();
+    for (r, u) in forms.speeds.iter().enumerate() {
+        let lhs: Vec<(Id, Id)> = forms.mass[r]
+            .iter()
+            .copied()
+            .zip(accel.iter().copied())
+            .collect();
+        let mut rhs: Vec<(Id, Id)> = Vec::new();
+        for (j, &c) in forms.damping[r].iter().enumerate() {
+            rhs.push((cx.neg(c), speed_ids[j]));
+        }
+        for (j, &k) in forms.stiffness[r].iter().enumerate() {
+            rhs.push((cx.neg(k), coord_ids[j]));
+        }
+        let z = cx.zero();
+        eqs.push(Eq {
+            label: format!("first-order {}", name_of(cx, *u)),
+            text: format!(
+                "{} = {}",
+                cx.to_text_linear(&lhs, z),
+                cx.to_text_linear(&rhs, z)
+            ),
+            latex: format!(
+                "{} = {}",
+                cx.to_latex_linear(&lhs, z),
+                cx.to_latex_linear(&rhs, z)
+            ),
+        });
+    }
+    let first_order_end = eqs.len();
+    for (k, q) in forms.coordinates.iter().enumerate() {
+        let mut rhs: Vec<(Id, Id)> = forms.rates_speeds[k]
+            .iter()
+            .copied()
+            .zip(speed_ids.iter().copied())
+            .collect();
+        rhs.extend(
+            forms.rates_coordinates[k]
+                .iter()
+                .copied()
+                .zip(coord_ids.iter().copied()),
+        );
+        let z = cx.zero();
+        eqs.push(Eq {
+            label: format!("state rate {}", name_of(cx, *q)),
+            text: format!("{}' = {}", cx.name(*q), cx.to_text_linear(&rhs, z)),
+            latex: format!(
+                "\\dot{{{}}} = {}",
+                kane_core::latex_name(cx.name(*q)),
+                cx.to_latex_linear(&rhs, z)
+            ),
+        });
+    }
+    for (q, r) in &forms.integrated {
+        eqs.push(Eq {
+            label: format!("integrated {}", name_of(cx, *q)),
+            text: format!("{} = {}", cx.name(*q), cx.to_text(*r)),
+            latex: format!(
+                "{} = {}",
+                kane_core::latex_name(cx.name(*q)),
+                cx.to_latex(*r)
+            ),
+        });
+    }
+    let second_start = eqs.len();
+    if let Some(so) = &forms.second_order {
+        let mut dd = Vec::new();
+        let mut d1 = Vec::new();
+        let mut d0 = Vec::new();
+        for q in &so.coordinates {
+            let v = cx
+                .derivative_symbol(*q)
+                .expect("coordinates have derivatives");
+            let a = cx.derivative_symbol(v).expect("rates have derivatives");
+            dd.push(cx.sym(a));
+            d1.push(cx.sym(v));
+            d0.push(cx.sym(*q));
+        }
+        for (r, q) in so.coordinates.iter().enumerate() {
+            let mut terms: Vec<(Id, Id)> =
+                so.mass[r].iter().copied().zip(dd.iter().copied()).collect();
+            terms.extend(so.damping[r].iter().copied().zip(d1.iter().copied()));
+            terms.extend(so.stiffness[r].iter().copied().zip(d0.iter().copied()));
+            let z = cx.zero();
+            eqs.push(Eq {
+                label: format!("second-order {}", name_of(cx, *q)),
+                text: format!("{} = 0", cx.to_text_linear(&terms, z)),
+                latex: format!("{} = 0", cx.to_latex_linear(&terms, z)),
+            });
+        }
+    }
+    let second_end = eqs.len();
+
+    // Code.
+    let nq = forms.coordinates.len();
+    let nu = forms.speeds.len();
+    let ns = nq + nu;
+    let no_state: [Symbol; 0] = [];
+    let msyms = Symbols {
+        cx,
+        params: &params,
+        speed,
+        time,
+        state: &no_state,
+    };
+    let mut items: Vec<TokenStream> = Vec::new();
+    let vis = &low.vis;
+
+    let mut all_linear: Vec<Id> = Vec::new();
+    for m in [
+        &forms.mass,
+        &forms.damping,
+        &forms.stiffness,
+        &forms.rates_speeds,
+        &forms.rates_coordinates,
+    ] {
+        all_linear.extend(m.iter().flatten().copied());
+    }
+    let (lb, lo) = code(cx, &all_linear, &msyms, span)?;
+    let mut at = 0;
+    let mut take = |n: usize| {
+        let s = lo[at..at + n].to_vec();
+        at += n;
+        s
+    };
+    let (mo, co, ko, to, ro) = (
+        take(nu * nu),
+        take(nu * nu),
+        take(nu * nq),
+        take(nq * nu),
+        take(nq * nq),
+    );
+    let (m_val, c_val, k_val) = (
+        matrix_value(nu, nu, &mo),
+        matrix_value(nu, nu, &co),
+        matrix_value(nu, nq, &ko),
+    );
+    let (t_val, r_val) = (matrix_value(nq, nu, &to), matrix_value(nq, nq, &ro));
+    let first_docs: Vec<&Eq> = eqs[first_order_start..eqs.len()].iter().collect();
+    let state_ty = matrix_ty(ns, ns);
+    let speed_names: Vec<String> = forms
+        .speeds
+        .iter()
+        .map(|u| format!("{}'", cx.name(*u)))
+        .collect();
+    let state_names: Vec<String> = forms
+        .coordinates
+        .iter()
+        .chain(&forms.speeds)
+        .map(|s| cx.name(*s).to_string())
+        .collect();
+    let singular = quote! {
+        || ::kane::core::Error::SingularSystem {
+            unknowns: [#(#speed_names),*].iter().map(|s| s.to_string()).collect(),
+            rank: 0,
+        }
+    };
+    if low.emit.state_matrix {
+        let doc = doc_block(
+            "The state matrix `A` of `x' = A x`, `x` = the state coordinates then the independent \
+             speeds (see `STATE_NAMES`), from the linear equations",
+            &first_docs,
+        );
+        let (nqv, nuv) = (nq, nu);
+        items.push(quote! {
+            #doc
+            ///
+            /// # Errors
+            /// A singular mass matrix at these parameters.
+            #vis fn state_matrix(&self, speed: f64) -> ::core::result::Result<#state_ty, ::kane::core::Error> {
+                let _ = speed;
+                #lb
+                let m = #m_val;
+                let c = #c_val;
+                let k = #k_val;
+                let t = #t_val;
+                let r = #r_val;
+                let lu = m.lu();
+                let mk = lu.solve(&k).ok_or_else(#singular)?;
+                let mc = lu.solve(&c).ok_or_else(#singular)?;
+                let mut a = <#state_ty>::zeros();
+                a.fixed_view_mut::<#nqv, #nqv>(0, 0).copy_from(&r);
+                a.fixed_view_mut::<#nqv, #nuv>(0, #nqv).copy_from(&t);
+                a.fixed_view_mut::<#nuv, #nqv>(#nqv, 0).copy_from(&(-mk));
+                a.fixed_view_mut::<#nuv, #nuv>(#nqv, #nqv).copy_from(&(-mc));
+                ::core::result::Result::Ok(a)
+            }
+        });
+    }
+    if low.emit.second_order
+        && let Some(so) = &forms.second_order
+    {
+        let n = so.coordinates.len();
+        let mut ex: Vec<Id> = Vec::new();
+        for m in [&so.mass, &so.damping, &so.stiffness] {
+            ex.extend(m.iter().flatten().copied());
+        }
+        let (b2, o2) = code(cx, &ex, &msyms, span)?;
+        let sec_docs: Vec<&Eq> = eqs[second_start..second_end].iter().collect();
+        let ty = matrix_ty(n, n);
+        for (i, (fname, what)) in [
+            ("mass_matrix", "mass"),
+            ("damping_matrix", "damping (with gyroscopic)"),
+            ("stiffness_matrix", "stiffness"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let f = format_ident!("{}", fname);
+            let val = matrix_value(n, n, &o2[i * n * n..(i + 1) * n * n]);
+            let doc = doc_block(
+                &format!("The {what} matrix of the second-order form `M q'' + C q' + K q = 0`"),
+                &sec_docs,
+            );
+            items.push(quote! {
+                #doc
+                #vis fn #f(&self, speed: f64) -> #ty {
+                    let _ = speed;
+                    #b2
+                    #val
+                }
+            });
+        }
+    }
+
+    if let Some(nl) = &nonlinear {
+        let mut state: Vec<Symbol> = d.constrained_kinematic.iter().map(|p| p.0).collect();
+        state.extend(&nl.speeds);
+        let n_q = d.constrained_kinematic.len();
+        let n_u = nl.speeds.len();
+        let n = n_q + n_u;
+        let nsyms = Symbols {
+            cx,
+            params: &params,
+            speed,
+            time,
+            state: &state,
+        };
+        let mut ex: Vec<Id> = d.constrained_kinematic.iter().map(|p| p.1).collect();
+        ex.extend(nl.mass.iter().flatten());
+        ex.extend(&nl.forcing);
+        let (bn, on) = code(cx, &ex, &nsyms, span)?;
+        let kde = &on[..n_q];
+        let kde_index: Vec<usize> = (0..n_q).collect();
+        let mval = matrix_value(n_u, n_u, &on[n_q..n_q + n_u * n_u]);
+        let fval = matrix_value(n_u, 1, &on[n_q + n_u * n_u..]);
+        let vty = quote!(::kane::__private::nalgebra::SVector<f64, #n>);
+        let names: Vec<String> = state.iter().map(|s| cx.name(*s).to_string()).collect();
+        let kde_docs: Vec<&Eq> = eqs[..d.kinematic.len()].iter().collect();
+        let doc = doc_block(
+            &format!(
+                "The full nonlinear equations in first-order form, `x' = rhs(t, x)`, with \
+                 `x = [{}]`: the kinematic differential equations (dependent speeds \
+                 eliminated) and Kane's equations `M(q) u' = f(q, u, t)`. Kinematics:",
+                names.join(", ")
+            ),
+            &kde_docs,
+        );
+        let (nqv, nuv) = (n_q, n_u);
+        let tuse = if time.is_some() {
+            quote!()
+        } else {
+            quote!(let _ = t;)
+        };
+        items.push(quote! {
+            #doc
+            ///
+            /// # Errors
+            /// A singular mass matrix at this state.
+            #vis fn rhs(&self, speed: f64, t: f64, x: &#vty) -> ::core::result::Result<#vty, ::kane::core::Error> {
+                let _ = speed;
+                #tuse
+                #bn
+                let m = #mval;
+                let f = #fval;
+                let accel = m.lu().solve(&f).ok_or_else(#singular)?;
+                let mut out = <#vty>::zeros();
+                #( out[#kde_index] = #kde; )*
+                out.fixed_rows_mut::<#nuv>(#nqv).copy_from(&accel);
+                ::core::result::Result::Ok(out)
+            }
+        });
+    }
+    let _ = (first_order_end, cx.len());
+
+    // Parameter struct and constants.
+    let name = &low.name;
+    let model_docs = low.docs.iter().map(|d| quote!(#[doc = #d]));
+    let fields = low.params.iter().map(|(named, _)| {
+        let id = &named.name;
+        let mut doc: Vec<String> = named.docs.clone();
+        if let Some(u) = &named.unit {
+            doc.push(format!(" Unit: {}.", u.value()));
+        }
+        if doc.is_empty() {
+            doc.push(format!(" The parameter `{id}`."));
+        }
+        quote!(#(#[doc = #doc])* pub #id: f64)
+    });
+    let eq_items = eqs.iter().map(|e| {
+        let (l, t, x) = (&e.label, &e.text, &e.latex);
+        quote!(::kane::Equation { label: #l, text: #t, latex: #x })
+    });
+    let n_eq = eqs.len();
+    let speed_doc = match &low.speed {
+        Some((n, _)) => format!(
+            " The functions take the operating-point parameter `{}` as `speed`{}.",
+            n.name,
+            n.unit
+                .as_ref()
+                .map(|u| format!(" (unit: {})", u.value()))
+                .unwrap_or_default()
+        ),
+        None => " This model has no speed parameter; the `speed` arguments are unused.".to_string(),
+    };
+    let state_impl = if low.emit.state_matrix {
+        quote! {
+            impl ::kane::LinearModel for #name {
+                const STATES: usize = #ns;
+                fn state_names(&self) -> &'static [&'static str] {
+                    &Self::STATE_NAMES
+                }
+                fn state_matrix_dyn(&self, speed: f64) -> ::core::result::Result<::kane::__private::nalgebra::DMatrix<f64>, ::kane::core::Error> {
+                    let a = self.state_matrix(speed)?;
+                    ::core::result::Result::Ok(::kane::__private::nalgebra::DMatrix::from_column_slice(#ns, #ns, a.as_slice()))
+                }
+            }
+        }
+    } else {
+        quote!()
+    };
+    Ok(quote! {
+        #(#model_docs)*
+        #[doc = ""]
+        #[doc = #speed_doc]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[allow(non_snake_case)]
+        #vis struct #name {
+            #(#fields,)*
+        }
+
+        #[allow(non_snake_case, clippy::all)]
+        impl #name {
+            /// The linear state: state coordinates, then independent speeds.
+            #vis const STATE_NAMES: [&'static str; #ns] = [#(#state_names),*];
+            /// Every derived equation, labelled, as text and LaTeX.
+            #vis const EQUATIONS: [::kane::Equation; #n_eq] = [#(#eq_items),*];
+            #(#items)*
+        }
+
+        #state_impl
+    })
+}

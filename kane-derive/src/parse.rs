@@ -1,0 +1,360 @@
+//! Parsing the model grammar (see the crate documentation) into [`ast`](crate::ast).
+
+use crate::ast::{ConstraintDecl, Item, ModelDecl, Named, SmallGroup, Target};
+use syn::parse::{Parse, ParseStream};
+use syn::punctuated::Punctuated;
+use syn::spanned::Spanned;
+use syn::{Attribute, Expr, Ident, LitInt, LitStr, Token, Visibility, braced, bracketed};
+
+mod kw {
+    syn::custom_keyword!(model);
+    syn::custom_keyword!(parameters);
+    syn::custom_keyword!(speed);
+    syn::custom_keyword!(time);
+    syn::custom_keyword!(newtonian);
+    syn::custom_keyword!(coordinates);
+    syn::custom_keyword!(speeds);
+    syn::custom_keyword!(frame);
+    syn::custom_keyword!(point);
+    syn::custom_keyword!(on);
+    syn::custom_keyword!(body);
+    syn::custom_keyword!(particle);
+    syn::custom_keyword!(constraint);
+    syn::custom_keyword!(holonomic);
+    syn::custom_keyword!(independent);
+    syn::custom_keyword!(small);
+    syn::custom_keyword!(operating);
+    syn::custom_keyword!(emit);
+}
+
+/// The statement keywords, for error messages.
+const STATEMENTS: &str = "`parameters`, `speed`, `time`, `newtonian`, `coordinates`, \
+    `speeds`, `frame`, `point`, `let`, `ang_vel(..) =`, `vel(..) =`, `rate(..) =`, \
+    `force(..) =`, `torque(..) =`, `body`, `particle`, `constraint`, `holonomic`, \
+    `independent`, `small`, `operating` or `emit`";
+
+/// Doc strings of `///` comments.
+fn docs(attrs: &[Attribute]) -> syn::Result<Vec<String>> {
+    let mut out = Vec::new();
+    for a in attrs {
+        if a.path().is_ident("doc")
+            && let syn::Meta::NameValue(nv) = &a.meta
+            && let Expr::Lit(syn::ExprLit {
+                lit: syn::Lit::Str(s),
+                ..
+            }) = &nv.value
+        {
+            out.push(s.value());
+            continue;
+        }
+        return Err(syn::Error::new(
+            a.span(),
+            "only doc comments (`/// ...`) are allowed here",
+        ));
+    }
+    Ok(out)
+}
+
+impl Parse for ModelDecl {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let docs = docs(&attrs)?;
+        let vis: Visibility = input.parse()?;
+        if !input.peek(kw::model) {
+            return Err(input.error("expected `model Name { ... }` (optionally `pub model`)"));
+        }
+        input.parse::<kw::model>()?;
+        let name: Ident = input.parse()?;
+        let body;
+        braced!(body in input);
+        let mut items = Vec::new();
+        while !body.is_empty() {
+            items.push(body.parse()?);
+        }
+        if !input.is_empty() {
+            return Err(input.error("one model per `kane::model!` block: nothing may follow it"));
+        }
+        Ok(ModelDecl {
+            docs,
+            vis,
+            name,
+            items,
+        })
+    }
+}
+
+impl Parse for Named {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let docs = docs(&attrs)?;
+        let name: Ident = input.parse()?;
+        let unit = if input.peek(Token![:]) {
+            input.parse::<Token![:]>()?;
+            Some(input.parse::<LitStr>().map_err(|e| {
+                syn::Error::new(e.span(), "expected a unit as a string, e.g. `a: \"m\"`")
+            })?)
+        } else {
+            None
+        };
+        Ok(Named { docs, name, unit })
+    }
+}
+
+fn named_list(input: ParseStream) -> syn::Result<Vec<Named>> {
+    let inner;
+    braced!(inner in input);
+    let list: Punctuated<Named, Token![,]> = Punctuated::parse_terminated(&inner)?;
+    Ok(list.into_iter().collect())
+}
+
+fn ident_list(input: ParseStream) -> syn::Result<Vec<Ident>> {
+    let inner;
+    braced!(inner in input);
+    let list: Punctuated<Ident, Token![,]> = Punctuated::parse_terminated(&inner)?;
+    Ok(list.into_iter().collect())
+}
+
+fn fields(input: ParseStream) -> syn::Result<(Vec<(Ident, Expr)>, proc_macro2::Span)> {
+    let inner;
+    let brace = braced!(inner in input);
+    let mut out = Vec::new();
+    while !inner.is_empty() {
+        let name: Ident = inner.parse()?;
+        inner.parse::<Token![:]>()?;
+        let value: Expr = inner.parse()?;
+        out.push((name, value));
+        if inner.is_empty() {
+            break;
+        }
+        inner.parse::<Token![,]>()?;
+    }
+    Ok((out, brace.span.join()))
+}
+
+fn semi(input: ParseStream, what: &str) -> syn::Result<()> {
+    if input.peek(Token![;]) {
+        input.parse::<Token![;]>()?;
+        Ok(())
+    } else {
+        Err(input.error(format!("expected `;` after {what}")))
+    }
+}
+
+/// `f(name) = expr;` with `f` one of the assignment forms.
+fn assignment(input: ParseStream) -> syn::Result<Item> {
+    let f: Ident = input.parse()?;
+    let args;
+    syn::parenthesized!(args in input);
+    let arg: Ident = args.parse()?;
+    if !args.is_empty() {
+        return Err(args.error("expected one name in the parentheses"));
+    }
+    let span = f.span().join(arg.span()).unwrap_or(f.span());
+    let target = match f.to_string().as_str() {
+        "ang_vel" => Target::AngVel(arg),
+        "vel" => Target::Vel(arg),
+        "rate" => Target::Rate(arg),
+        "force" => Target::Force(arg),
+        "torque" => Target::Torque(arg),
+        other => {
+            return Err(syn::Error::new(
+                f.span(),
+                format!(
+                    "unknown statement `{other}(..) = ...`: expected `ang_vel`, `vel`, \
+                     `rate`, `force` or `torque`"
+                ),
+            ));
+        }
+    };
+    input.parse::<Token![=]>()?;
+    let expr: Expr = input.parse()?;
+    semi(input, "the assignment")?;
+    Ok(Item::Assign { target, span, expr })
+}
+
+impl Parse for Item {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let docs_here = docs(&attrs)?;
+        let look = input.lookahead1();
+        if !docs_here.is_empty() && !input.peek(kw::speed) {
+            return Err(syn::Error::new(
+                attrs[0].span(),
+                "doc comments go on the model, on `speed`, or on names inside \
+                 `parameters`, `coordinates` and `speeds`",
+            ));
+        }
+        if look.peek(kw::parameters) {
+            input.parse::<kw::parameters>()?;
+            return Ok(Item::Parameters(named_list(input)?));
+        }
+        if look.peek(kw::speeds) {
+            input.parse::<kw::speeds>()?;
+            return Ok(Item::Speeds(named_list(input)?));
+        }
+        if look.peek(kw::speed) {
+            input.parse::<kw::speed>()?;
+            let mut named: Named = input.parse()?;
+            named.docs.splice(0..0, docs_here);
+            semi(input, "`speed V`")?;
+            return Ok(Item::Speed(named));
+        }
+        if look.peek(kw::time) {
+            input.parse::<kw::time>()?;
+            let t: Ident = input.parse()?;
+            semi(input, "`time t`")?;
+            return Ok(Item::Time(t));
+        }
+        if look.peek(kw::newtonian) {
+            input.parse::<kw::newtonian>()?;
+            let n: Ident = input.parse()?;
+            semi(input, "`newtonian N`")?;
+            return Ok(Item::Newtonian(n));
+        }
+        if look.peek(kw::coordinates) {
+            input.parse::<kw::coordinates>()?;
+            return Ok(Item::Coordinates(named_list(input)?));
+        }
+        if look.peek(kw::frame) {
+            input.parse::<kw::frame>()?;
+            let name: Ident = input.parse()?;
+            input.parse::<Token![=]>()?;
+            let expr: Expr = input.parse()?;
+            semi(input, "the frame")?;
+            return Ok(Item::Frame { name, expr });
+        }
+        if look.peek(kw::point) {
+            input.parse::<kw::point>()?;
+            let name: Ident = input.parse()?;
+            let on = if input.peek(kw::on) {
+                input.parse::<kw::on>()?;
+                Some(input.parse::<Ident>()?)
+            } else {
+                None
+            };
+            input.parse::<Token![=]>()?;
+            let expr: Expr = input.parse()?;
+            semi(input, "the point")?;
+            return Ok(Item::Point { name, on, expr });
+        }
+        if look.peek(Token![let]) {
+            input.parse::<Token![let]>()?;
+            let name: Ident = input.parse()?;
+            input.parse::<Token![=]>()?;
+            let expr: Expr = input.parse()?;
+            semi(input, "the `let`")?;
+            return Ok(Item::Let { name, expr });
+        }
+        if look.peek(kw::body) {
+            input.parse::<kw::body>()?;
+            let name: Ident = input.parse()?;
+            let (fields, span) = fields(input)?;
+            return Ok(Item::Body { name, fields, span });
+        }
+        if look.peek(kw::particle) {
+            input.parse::<kw::particle>()?;
+            let name: Ident = input.parse()?;
+            let (fields, span) = fields(input)?;
+            return Ok(Item::Particle { name, fields, span });
+        }
+        if look.peek(kw::constraint) || look.peek(kw::holonomic) {
+            let holonomic = input.peek(kw::holonomic);
+            if holonomic {
+                input.parse::<kw::holonomic>()?;
+            } else {
+                input.parse::<kw::constraint>()?;
+            }
+            let (label, label_span) = if input.peek(LitStr) {
+                let s: LitStr = input.parse()?;
+                (s.value(), s.span())
+            } else {
+                let i: Ident = input.parse()?;
+                (i.to_string(), i.span())
+            };
+            input.parse::<Token![:]>()?;
+            let e: Expr = input.parse()?;
+            let Expr::Binary(syn::ExprBinary {
+                left,
+                op: syn::BinOp::Eq(_),
+                right,
+                ..
+            }) = e
+            else {
+                return Err(syn::Error::new(
+                    e.span(),
+                    "a constraint is an equation: write `lhs == rhs`",
+                ));
+            };
+            semi(input, "the constraint")?;
+            return Ok(Item::Constraint(ConstraintDecl {
+                holonomic,
+                label,
+                label_span,
+                lhs: *left,
+                rhs: *right,
+            }));
+        }
+        if look.peek(kw::independent) {
+            input.parse::<kw::independent>()?;
+            return Ok(Item::Independent(ident_list(input)?));
+        }
+        if look.peek(kw::small) {
+            input.parse::<kw::small>()?;
+            let inner;
+            braced!(inner in input);
+            let mut groups = Vec::new();
+            while !inner.is_empty() {
+                let name: Ident = inner.parse()?;
+                inner.parse::<Token![:]>()?;
+                let order: LitInt = inner.parse().map_err(|e| {
+                    syn::Error::new(
+                        e.span(),
+                        "expected the group's order, e.g. `states: 1 [psi, y]`",
+                    )
+                })?;
+                let symbols;
+                bracketed!(symbols in inner);
+                let list: Punctuated<Ident, Token![,]> = Punctuated::parse_terminated(&symbols)?;
+                groups.push(SmallGroup {
+                    name,
+                    order: order.base10_parse()?,
+                    order_span: order.span(),
+                    symbols: list.into_iter().collect(),
+                });
+                if inner.is_empty() {
+                    break;
+                }
+                inner.parse::<Token![,]>()?;
+            }
+            return Ok(Item::Small(groups));
+        }
+        if look.peek(kw::operating) {
+            input.parse::<kw::operating>()?;
+            let inner;
+            braced!(inner in input);
+            let mut out = Vec::new();
+            while !inner.is_empty() {
+                let name: Ident = inner.parse()?;
+                inner.parse::<Token![=]>()?;
+                let value: Expr = inner.parse()?;
+                out.push((name, value));
+                if inner.is_empty() {
+                    break;
+                }
+                inner.parse::<Token![,]>()?;
+            }
+            return Ok(Item::Operating(out));
+        }
+        if look.peek(kw::emit) {
+            input.parse::<kw::emit>()?;
+            return Ok(Item::Emit(ident_list(input)?));
+        }
+        if input.peek(Ident) && input.peek2(syn::token::Paren) {
+            return assignment(input);
+        }
+        Err(syn::Error::new(
+            input.span(),
+            format!("expected a statement: {STATEMENTS}"),
+        ))
+    }
+}
