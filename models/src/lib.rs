@@ -1,4 +1,8 @@
-//! Models built with kane. The flagship Tu (2020) wheelset and the bogie arrive with
-//! their issues; this crate exists now so the workspace has its final shape.
+//! Models built with kane: the flagship Tu (2020) wheelset ([`wheelset`]), declared
+//! with `kane::model!`.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
+
+pub mod wheelset;
+
+pub use wheelset::{Wheelset, WheelsetLiteral};

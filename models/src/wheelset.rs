@@ -1,0 +1,227 @@
+//! The railway wheelset of Tu (2020), "Dynamic modelling of a railway wheelset based on
+//! Kane's method", declared with `kane::model!` as the paper sets it up (sections 2-3):
+//! frames N, A, B, D and contact frames l, r (Tables 1-2); speeds u1..u6 through the
+//! angular velocity (5) and the velocity (10); constraints (13), (15), (22)-(23);
+//! contact geometry (18), (21) with the lateral contact shifts Delta_L, Delta_R
+//! neglected as in section 2.5; Kalker's linear creep forces and moments from the
+//! creepages (51)-(60); the suspension (68)-(70), whose longitudinal spring and damper
+//! act relative to a frame moving at V (so they vanish at constant V); the axle load
+//! (71); independent speeds u3, u5; small: the states and the conicity.
+//!
+//! # The contact model
+//!
+//! Taken literally, with the contact frames fixed in B at the cone angle, the
+//! constraints (22)-(23) linearise to `u1 = (lambda/a)(u5 - V psi)` (eq. (26) to first
+//! order), a nonholonomic roll rate that does not integrate. The paper's (40) has
+//! `u1 = (lambda/a) u5`, which integrates to (89), `phi = lambda y / a`.
+//!
+//! The difference is where the contact point is. On a yawed coned wheel touching a
+//! knife-edge rail (a line along n1), the contact point is where the rail is tangent to
+//! the tread. The tread normal at angle theta round the axle is proportional to
+//! `e_r +- tan(delta) b2`; tangency to `n1 = cos(psi) b1 - sin(psi) b2` gives
+//! `sin(theta_L) = -tan(delta_L) tan(psi)` and `sin(theta_R) = tan(delta_R) tan(psi)`
+//! (at zero roll; roll changes this only at second order). So this model turns each
+//! contact frame about b2 by theta before tilting it by the cone angle, and places the
+//! contact point at `-r_L` along the turned third axis. The constraint picks up the
+//! spin velocity `V theta` of the material point there, which cancels the `V psi` term:
+//! the engine then derives (40) itself, integrates it to (89) and eliminates roll (90).
+//! [`WheelsetLiteral`] keeps the literal contact frames, for comparison.
+
+kane::model! {
+    /// The Tu (2020) wheelset on tangent track, with the contact point where the
+    /// knife-edge rail is tangent to the yawed coned tread (see the module docs).
+    pub model Wheelset {
+        parameters {
+            /// Half the lateral distance between the nominal contact points.
+            a: "m",
+            /// Nominal rolling radius.
+            r0: "m",
+            /// Conicity: the cone angle of both treads, delta_L = delta_R = lambda.
+            lambda: "rad",
+            /// Wheelset mass.
+            m: "kg",
+            /// Roll and yaw moment of inertia.
+            I1: "kg m^2",
+            /// Spin moment of inertia.
+            I2: "kg m^2",
+            /// Lateral creep coefficient.
+            f11: "N",
+            /// Lateral/spin creep coefficient.
+            f12: "N m",
+            /// Spin creep coefficient.
+            f22: "N m^2",
+            /// Longitudinal creep coefficient.
+            f33: "N",
+            /// Longitudinal suspension stiffness (each side).
+            k_x: "N/m",
+            /// Longitudinal suspension damping (each side).
+            c_x: "N s/m",
+            /// Lateral suspension stiffness (each side).
+            k_y: "N/m",
+            /// Lateral suspension damping (each side).
+            c_y: "N s/m",
+            /// Yaw suspension stiffness, 2 b^2 k_x (eq. (70)).
+            k_psi: "N m/rad",
+            /// Yaw suspension damping, 2 b^2 c_x (eq. (70)).
+            c_psi: "N m s/rad",
+            /// Axle load, including the wheelset's weight.
+            W_A: "N",
+        }
+        /// Forward speed on the track.
+        speed V: "m/s";
+        time t;
+        coordinates { x, y, z, psi, phi, spin }
+        speeds { u1, u2, u3, u4, u5, u6 }
+        frame A = N.rotate(z, psi);
+        frame B = A.rotate(x, phi);
+        frame D = B.rotate(y, spin);
+        ang_vel(D) = u1*B.x + u2*B.y + u3*B.z;
+        point G = O + x*N.x + y*N.y + z*N.z;
+        vel(G) = u4*N.x + u5*N.y + u6*N.z;
+        let sin_L = -tan(lambda)*tan(psi);
+        let sin_R = tan(lambda)*tan(psi);
+        frame CL = B.rotate_cs(y, sqrt(1 - pow(sin_L, 2)), sin_L);
+        frame CR = B.rotate_cs(y, sqrt(1 - pow(sin_R, 2)), sin_R);
+        frame l = CL.rotate(x, lambda);
+        frame r = CR.rotate(x, -lambda);
+        let r_L = r0 + y*tan(lambda);
+        let r_R = r0 - y*tan(lambda);
+        point P on D = G + a*B.y - r_L*CL.z;
+        point Q on D = G - a*B.y - r_R*CR.z;
+        constraint "(13) u4 = V": u4 == V;
+        constraint "(15) spin' = V/r0": der(spin) == V/r0;
+        constraint "(22) v_P . l3 = 0": dot(vel(P), l.z) == 0;
+        constraint "(23) v_Q . r3 = 0": dot(vel(Q), r.z) == 0;
+        independent { u3, u5 }
+        let xi_1L = dot(vel(P), l.x)/V;
+        let xi_2L = dot(vel(P), l.y)/V;
+        let xi_spL = dot(ang_vel(D), l.z)/V;
+        let xi_1R = dot(vel(Q), r.x)/V;
+        let xi_2R = dot(vel(Q), r.y)/V;
+        let xi_spR = dot(ang_vel(D), r.z)/V;
+        force(P) = -f33*xi_1L*l.x - (f11*xi_2L + f12*xi_spL)*l.y;
+        torque(D) = (f12*xi_2L - f22*xi_spL)*l.z;
+        force(Q) = -f33*xi_1R*r.x - (f11*xi_2R + f12*xi_spR)*r.y;
+        torque(D) = (f12*xi_2R - f22*xi_spR)*r.z;
+        force(G) = -(2*k_x*(x - V*t) + 2*c_x*(u4 - V))*N.x - (2*k_y*y + 2*c_y*u5)*N.y - W_A*N.z;
+        torque(D) = -(k_psi*psi + c_psi*u3)*N.z;
+        body wheelset { frame: D, center: G, mass: m, inertia: principal(B, I1, I2, I1) }
+        small { states: 1 [psi, phi, y, u3, u5], lambda: 1 [lambda] }
+    }
+}
+
+kane::model! {
+    /// The Tu (2020) wheelset with the contact frames fixed in B at the cone angles
+    /// (Table 2 taken literally): the linearised roll rate keeps the `-V lambda psi / a`
+    /// term of eq. (26), so roll stays a (nonholonomic) state.
+    pub model WheelsetLiteral {
+        parameters {
+            /// Half the lateral distance between the nominal contact points.
+            a: "m",
+            /// Nominal rolling radius.
+            r0: "m",
+            /// Conicity.
+            lambda: "rad",
+            /// Wheelset mass.
+            m: "kg",
+            /// Roll and yaw moment of inertia.
+            I1: "kg m^2",
+            /// Spin moment of inertia.
+            I2: "kg m^2",
+            /// Lateral creep coefficient.
+            f11: "N",
+            /// Lateral/spin creep coefficient.
+            f12: "N m",
+            /// Spin creep coefficient.
+            f22: "N m^2",
+            /// Longitudinal creep coefficient.
+            f33: "N",
+            /// Longitudinal suspension stiffness (each side).
+            k_x: "N/m",
+            /// Longitudinal suspension damping (each side).
+            c_x: "N s/m",
+            /// Lateral suspension stiffness (each side).
+            k_y: "N/m",
+            /// Lateral suspension damping (each side).
+            c_y: "N s/m",
+            /// Yaw suspension stiffness.
+            k_psi: "N m/rad",
+            /// Yaw suspension damping.
+            c_psi: "N m s/rad",
+            /// Axle load.
+            W_A: "N",
+        }
+        /// Forward speed on the track.
+        speed V: "m/s";
+        time t;
+        coordinates { x, y, z, psi, phi, spin }
+        speeds { u1, u2, u3, u4, u5, u6 }
+        frame A = N.rotate(z, psi);
+        frame B = A.rotate(x, phi);
+        frame D = B.rotate(y, spin);
+        ang_vel(D) = u1*B.x + u2*B.y + u3*B.z;
+        point G = O + x*N.x + y*N.y + z*N.z;
+        vel(G) = u4*N.x + u5*N.y + u6*N.z;
+        frame l = B.rotate(x, lambda);
+        frame r = B.rotate(x, -lambda);
+        let r_L = r0 + y*tan(lambda);
+        let r_R = r0 - y*tan(lambda);
+        point P on D = G + a*B.y - r_L*B.z;
+        point Q on D = G - a*B.y - r_R*B.z;
+        constraint "(13) u4 = V": u4 == V;
+        constraint "(15) spin' = V/r0": der(spin) == V/r0;
+        constraint "(22) v_P . l3 = 0": dot(vel(P), l.z) == 0;
+        constraint "(23) v_Q . r3 = 0": dot(vel(Q), r.z) == 0;
+        independent { u3, u5 }
+        let xi_1L = dot(vel(P), l.x)/V;
+        let xi_2L = dot(vel(P), l.y)/V;
+        let xi_spL = dot(ang_vel(D), l.z)/V;
+        let xi_1R = dot(vel(Q), r.x)/V;
+        let xi_2R = dot(vel(Q), r.y)/V;
+        let xi_spR = dot(ang_vel(D), r.z)/V;
+        force(P) = -f33*xi_1L*l.x - (f11*xi_2L + f12*xi_spL)*l.y;
+        torque(D) = (f12*xi_2L - f22*xi_spL)*l.z;
+        force(Q) = -f33*xi_1R*r.x - (f11*xi_2R + f12*xi_spR)*r.y;
+        torque(D) = (f12*xi_2R - f22*xi_spR)*r.z;
+        force(G) = -(2*k_x*(x - V*t) + 2*c_x*(u4 - V))*N.x - (2*k_y*y + 2*c_y*u5)*N.y - W_A*N.z;
+        torque(D) = -(k_psi*psi + c_psi*u3)*N.z;
+        body wheelset { frame: D, center: G, mass: m, inertia: principal(B, I1, I2, I1) }
+        small { states: 1 [psi, phi, y, u3, u5], lambda: 1 [lambda] }
+    }
+}
+
+/// The section 5 parameters (Ahmadian and Yang 1998): `b = 1 m`,
+/// `k_x = k_y = 8.67e4 N/m`, `c_x = c_y = 2.1e4 N s/m`, `k_psi = 2 b^2 k_x`,
+/// `c_psi = 2 b^2 c_x` (eq. (70)), `W_A = 38492.4 N`.
+macro_rules! paper_parameters {
+    ($t:ident) => {
+        impl $t {
+            /// The parameters of the paper's section 5.
+            pub fn paper() -> Self {
+                let b = 1.0;
+                let (k_x, c_x) = (8.67e4, 2.1e4);
+                $t {
+                    a: 0.7176,
+                    r0: 0.533,
+                    lambda: 0.05,
+                    m: 1800.0,
+                    I1: 625.7,
+                    I2: 133.92,
+                    f11: 6.728e6,
+                    f12: 1200.0,
+                    f22: 1000.0,
+                    f33: 6.728e6,
+                    k_x,
+                    c_x,
+                    k_y: 8.67e4,
+                    c_y: 2.1e4,
+                    k_psi: 2.0 * b * b * k_x,
+                    c_psi: 2.0 * b * b * c_x,
+                    W_A: 38492.4,
+                }
+            }
+        }
+    };
+}
+paper_parameters!(Wheelset);
+paper_parameters!(WheelsetLiteral);
