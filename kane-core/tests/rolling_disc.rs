@@ -1,6 +1,9 @@
 //! A thin uniform disc rolling upright on a plane, the nonholonomic classic: its
 //! linearised upright motion loses its unstable root exactly at v^2 = g R / 3.
 
+use kane_core::analysis::{
+    CriticalSpeedOptions, Direction, Tolerance, critical_speed, critical_speed_routh,
+};
 use kane_core::mechanics::{
     Axis, ConstraintKind, Inertia, Integrability, Model, Route, StateMatrix, Vector,
 };
@@ -80,13 +83,6 @@ fn disc() -> Disc {
     Disc { cx, model }
 }
 
-fn max_real_part(a: &nalgebra::DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues()
-        .iter()
-        .map(|l| l.re)
-        .fold(f64::NEG_INFINITY, f64::max)
-}
-
 #[test]
 fn rolling_constraints_are_nonholonomic() {
     let Disc { mut cx, model } = disc();
@@ -122,12 +118,21 @@ fn linear_equations_are_the_textbook_ones() {
     }
 }
 
+/// The analysis runtime's critical speed, by eigenvalues and by Routh-Hurwitz, is
+/// `sqrt(g R / 3)`. Above it the disc is only marginally stable (purely imaginary
+/// roots) and the spectrum keeps a double zero root (the heading and spin deviations
+/// do not enter the forces), whose computed real parts are about `sqrt(eps)` of the
+/// spectral scale; so real parts within `1e-7` of the spectral scale count as zero.
 #[test]
 fn upright_disc_stabilises_at_v_squared_g_r_over_3() {
     let Disc { mut cx, model } = disc();
     let d = model.derive(&mut cx).unwrap();
     let (g, r) = (9.81f64, 0.35f64);
     let v_crit = (g * r / 3.0).sqrt();
+    let opts = CriticalSpeedOptions {
+        tolerance: Tolerance::Relative(1e-7),
+        ..CriticalSpeedOptions::default()
+    };
     for route in [Route::Kinematic, Route::Truncation] {
         let lin = d.linearize(&mut cx, route).unwrap();
         let forms = lin.forms(&mut cx).unwrap();
@@ -138,32 +143,19 @@ fn upright_disc_stabilises_at_v_squared_g_r_over_3() {
             let named = [("g", g), ("R", r), ("m", 1.7), ("V", v)];
             let cx = &cx;
             sm.at(&move |s: Symbol| named.iter().find(|p| p.0 == cx.name(s)).map(|p| p.1))
-                .unwrap()
         };
-        // Below: one real positive root. Above: real parts zero (marginal stability).
-        let below = max_real_part(&at(v_crit * (1.0 - 1e-6)));
-        let above = max_real_part(&at(v_crit * (1.0 + 1e-6)));
-        assert!(below > 1e-6, "{route:?}: below v_crit max Re = {below}");
-        assert!(
-            above.abs() < 1e-9,
-            "{route:?}: above v_crit max Re = {above}"
-        );
-        // Bisect on the stability verdict: it switches at sqrt(g R / 3).
-        let (mut lo, mut hi) = (0.5 * v_crit, 2.0 * v_crit);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if max_real_part(&at(mid)) > 1e-9 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
+        let by_eig = critical_speed(at, 0.2, 3.0, &opts).unwrap();
+        let by_routh = critical_speed_routh(at, 0.2, 3.0, &opts).unwrap();
+        for c in [&by_eig, &by_routh] {
+            assert_eq!(c.direction, Direction::BecomesStable, "{route:?}");
+            assert!(
+                ((c.speed - v_crit) / v_crit).abs() < 1e-6,
+                "{route:?}: {} vs sqrt(g R / 3) = {v_crit}",
+                c.speed
+            );
+            // The lean root is real where it crosses: no oscillation at onset.
+            assert!(c.frequency_hz.abs() < 1e-3, "{route:?}: {}", c.frequency_hz);
         }
-        // Above the crossing the spectrum holds a double zero root (spin and heading
-        // deviations), whose computed real parts are O(sqrt(machine epsilon)): that
-        // limits the located speed to about 1e-7 relative.
-        assert!(
-            ((lo - v_crit) / v_crit).abs() < 1e-6,
-            "{route:?}: {lo} vs {v_crit}"
-        );
+        assert!(((by_eig.speed - by_routh.speed) / v_crit).abs() < 1e-6);
     }
 }

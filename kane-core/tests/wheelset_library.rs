@@ -2,6 +2,7 @@
 //! linearisation routes, both contact models, and the generated equations against the
 //! printed (86)-(87), term by term.
 
+use kane_core::analysis::{CriticalSpeedOptions, Direction, critical_speed, critical_speed_routh};
 use kane_core::mechanics::{Derivation, Integrability, Linear, Route, StateMatrix};
 use kane_core::{Context, Id, Symbol};
 
@@ -151,26 +152,6 @@ fn generated_minus_printed_86_87_is_pinned() {
     );
 }
 
-fn max_real_part(a: &nalgebra::DMatrix<f64>) -> f64 {
-    a.complex_eigenvalues()
-        .iter()
-        .map(|l| l.re)
-        .fold(f64::NEG_INFINITY, f64::max)
-}
-
-fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    assert!(f(lo) < 0.0 && f(hi) > 0.0);
-    for _ in 0..80 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 #[test]
 fn critical_speeds_generated_and_printed() {
     let params = paper_parameters();
@@ -190,9 +171,10 @@ fn critical_speeds_generated_and_printed() {
             }
             params.iter().find(|p| p.0 == n).map(|p| p.1)
         })
-        .unwrap()
     };
-    let v_gen = bisect(&|v| max_real_part(&at(v)), 10.0, 150.0);
+    let opts = CriticalSpeedOptions::default();
+    let gen_eig = critical_speed(at, 10.0, 150.0, &opts).unwrap();
+    let gen_routh = critical_speed_routh(at, 10.0, 150.0, &opts).unwrap();
     // The printed matrices of eq. (93), transcribed, as M x'' + C x' + K x = 0 in
     // (psi, y).
     let printed = |v: f64| {
@@ -240,16 +222,31 @@ fn critical_speeds_generated_and_printed() {
                 s[(2 + i, 2 + j)] = mc[(i, j)];
             }
         }
-        s
+        Ok(s)
     };
-    let v_printed = bisect(&|v| max_real_part(&printed(v)), 10.0, 150.0);
+    let pr_eig = critical_speed(printed, 10.0, 150.0, &opts).unwrap();
+    let pr_routh = critical_speed_routh(printed, 10.0, 150.0, &opts).unwrap();
     let kmh = |v: f64| v * 3.6;
     eprintln!(
-        "critical speed: generated {:.2} km/h, printed (93) {:.2} km/h (paper: 164.5)",
-        kmh(v_gen),
-        kmh(v_printed)
+        "critical speed: generated {:.2} km/h ({:.3} Hz), printed (93) {:.2} km/h (paper: 164.5)",
+        kmh(gen_eig.speed),
+        gen_eig.frequency_hz,
+        kmh(pr_eig.speed)
     );
+    for (a, b) in [(&gen_eig, &gen_routh), (&pr_eig, &pr_routh)] {
+        assert_eq!(a.direction, Direction::BecomesUnstable);
+        assert!(
+            (a.speed - b.speed).abs() < 1e-7 * a.speed,
+            "{} vs {}",
+            a.speed,
+            b.speed
+        );
+        assert!((a.frequency_hz - b.frequency_hz).abs() < 1e-6);
+    }
     // The printed matrices reproduce the paper's Routh result.
-    assert!((kmh(v_printed) - 164.5).abs() < 0.1, "{}", kmh(v_printed));
-    assert!(v_gen > 10.0 && v_gen < 150.0);
+    assert!(
+        (kmh(pr_eig.speed) - 164.5).abs() < 0.1,
+        "{}",
+        kmh(pr_eig.speed)
+    );
 }

@@ -66,6 +66,19 @@ pub enum AnalysisError {
         /// The option and what is wrong with it.
         what: String,
     },
+    /// The model's matrices could not be evaluated (an unbound parameter, say).
+    Model {
+        /// The symbolic engine's message.
+        what: String,
+    },
+}
+
+impl From<crate::Error> for AnalysisError {
+    fn from(e: crate::Error) -> Self {
+        AnalysisError::Model {
+            what: e.to_string(),
+        }
+    }
 }
 
 impl fmt::Display for AnalysisError {
@@ -106,6 +119,7 @@ impl fmt::Display for AnalysisError {
                 write!(f, "polynomial has a zero leading coefficient")
             }
             AnalysisError::InvalidOption { what } => write!(f, "invalid option: {what}"),
+            AnalysisError::Model { what } => write!(f, "cannot evaluate the model: {what}"),
         }
     }
 }

@@ -2,6 +2,7 @@
 //! integration, and the state matrix of the linear forms, as nalgebra values.
 
 use super::{Derivation, KaneEquations, LinearForms};
+use crate::analysis;
 use crate::{Context, Error, Id, Result, Symbol, Tape};
 use nalgebra::{DMatrix, DVector};
 
@@ -108,7 +109,6 @@ pub struct StateMatrix {
     n_q: usize,
     n_u: usize,
     tape: Tape,
-    names: Vec<String>,
 }
 
 impl StateMatrix {
@@ -125,11 +125,6 @@ impl StateMatrix {
             n_q: forms.coordinates.len(),
             n_u: forms.speeds.len(),
             tape: cx.compile(&roots)?,
-            names: forms
-                .speeds
-                .iter()
-                .map(|s| cx.name(*s).to_string())
-                .collect(),
         })
     }
 
@@ -151,22 +146,19 @@ impl StateMatrix {
         Ok([m, c, k, t, r])
     }
 
-    /// The state matrix `A` at the given parameter values.
-    pub fn at(&self, params: &dyn Fn(Symbol) -> Option<f64>) -> Result<DMatrix<f64>> {
+    /// The state matrix `A` at the given parameter values: `E x' = F x` with
+    /// `E = diag(I, M)`, `F = [[R, T], [-K, -C]]`, solved for `x'`. A singular mass
+    /// matrix is [`analysis::AnalysisError::SingularMassMatrix`].
+    pub fn at(&self, params: &dyn Fn(Symbol) -> Option<f64>) -> analysis::Result<DMatrix<f64>> {
         let [m, c, k, t, r] = self.matrices(params)?;
         let (q, u) = (self.n_q, self.n_u);
-        let lu = m.lu();
-        let singular = || Error::SingularSystem {
-            unknowns: self.names.iter().map(|n| format!("{n}'")).collect(),
-            rank: 0,
-        };
-        let mk = lu.solve(&k).ok_or_else(singular)?;
-        let mc = lu.solve(&c).ok_or_else(singular)?;
-        let mut a = DMatrix::zeros(q + u, q + u);
-        a.view_mut((0, 0), (q, q)).copy_from(&r);
-        a.view_mut((0, q), (q, u)).copy_from(&t);
-        a.view_mut((q, 0), (u, q)).copy_from(&(-mk));
-        a.view_mut((q, q), (u, u)).copy_from(&(-mc));
-        Ok(a)
+        let mut e = DMatrix::identity(q + u, q + u);
+        e.view_mut((q, q), (u, u)).copy_from(&m);
+        let mut f = DMatrix::zeros(q + u, q + u);
+        f.view_mut((0, 0), (q, q)).copy_from(&r);
+        f.view_mut((0, q), (q, u)).copy_from(&t);
+        f.view_mut((q, 0), (u, q)).copy_from(&(-k));
+        f.view_mut((q, q), (u, u)).copy_from(&(-c));
+        analysis::state_matrix_first_order(&e, &f)
     }
 }
