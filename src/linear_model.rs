@@ -1,5 +1,8 @@
 //! The trait every generated model implements, so analysis code is generic over models.
 
+use kane_core::analysis::{
+    self, AnalysisError, CriticalSpeedOptions, Crossing, Mode, critical_speed, critical_speed_routh,
+};
 use nalgebra::DMatrix;
 
 /// A model linearised about an operating point that depends on one speed parameter
@@ -12,5 +15,32 @@ pub trait LinearModel {
     fn state_names(&self) -> &'static [&'static str];
 
     /// The state matrix `A` of `x' = A x` at the given speed parameter.
-    fn state_matrix_dyn(&self, speed: f64) -> Result<DMatrix<f64>, kane_core::Error>;
+    fn state_matrix_dyn(&self, speed: f64) -> Result<DMatrix<f64>, AnalysisError>;
+
+    /// Eigenvalues, frequencies and damping ratios at a speed.
+    fn modes(&self, speed: f64) -> Result<Vec<Mode>, AnalysisError> {
+        analysis::modes(&self.state_matrix_dyn(speed)?)
+    }
+
+    /// The speed in `[lo, hi]` where the largest real part of the eigenvalues crosses
+    /// zero (see [`critical_speed`]).
+    fn critical_speed(&self, lo: f64, hi: f64) -> Result<Crossing, AnalysisError> {
+        critical_speed(
+            |v| self.state_matrix_dyn(v),
+            lo,
+            hi,
+            &CriticalSpeedOptions::default(),
+        )
+    }
+
+    /// The same crossing by the Routh-Hurwitz criterion on the characteristic
+    /// polynomial (see [`critical_speed_routh`]).
+    fn critical_speed_routh(&self, lo: f64, hi: f64) -> Result<Crossing, AnalysisError> {
+        critical_speed_routh(
+            |v| self.state_matrix_dyn(v),
+            lo,
+            hi,
+            &CriticalSpeedOptions::default(),
+        )
+    }
 }

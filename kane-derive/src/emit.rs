@@ -516,8 +516,8 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
                 fn state_names(&self) -> &'static [&'static str] {
                     &Self::STATE_NAMES
                 }
-                fn state_matrix_dyn(&self, speed: f64) -> ::core::result::Result<::kane::__private::nalgebra::DMatrix<f64>, ::kane::core::Error> {
-                    let a = self.state_matrix(speed)?;
+                fn state_matrix_dyn(&self, speed: f64) -> ::core::result::Result<::kane::__private::nalgebra::DMatrix<f64>, ::kane::core::analysis::AnalysisError> {
+                    let a = self.state_matrix(speed).map_err(::kane::core::analysis::AnalysisError::from)?;
                     ::core::result::Result::Ok(::kane::__private::nalgebra::DMatrix::from_column_slice(#ns, #ns, a.as_slice()))
                 }
             }

@@ -3,6 +3,8 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod reference;
 pub mod wheelset;
 
+pub use reference::{CorrectedEq93, GargDukkipatiEq97, PrintedEq93};
 pub use wheelset::{Wheelset, WheelsetLiteral};

@@ -1,0 +1,75 @@
+//! The macro-generated wheelset against the printed equations: the generated
+//! second-order matrices equal the transcribed eq. (93) plus exactly the two errata,
+//! and the critical speeds agree by both analysis routes.
+
+use kane::LinearModel;
+use models::{CorrectedEq93, PrintedEq93, Wheelset, WheelsetLiteral};
+
+#[test]
+fn generated_matrices_are_eq_93_plus_the_two_errata() {
+    let p = Wheelset::paper();
+    let fixed = CorrectedEq93 {
+        params: p,
+        yaw_gravity: true,
+        lateral_creep_damping: true,
+    };
+    for v in [10.0, 30.0, 46.7, 80.0] {
+        // The second-order coordinates follow the independent speeds u3, u5: (psi, y),
+        // as printed.
+        let (m, c, k) = (p.mass_matrix(v), p.damping_matrix(v), p.stiffness_matrix(v));
+        let (pm, pc, pk) = fixed.matrices(v);
+        for (gen_m, printed) in [(m, pm), (c, pc), (k, pk)] {
+            for i in 0..2 {
+                for j in 0..2 {
+                    let g = gen_m[(i, j)];
+                    let e = printed[(i, j)];
+                    assert!(
+                        (g - e).abs() <= 1e-9 * (1.0 + e.abs()),
+                        "v = {v}, entry ({i}, {j}): generated {g}, corrected print {e}"
+                    );
+                }
+            }
+        }
+        // Without the errata they differ.
+        let (_, pc0, pk0) = PrintedEq93(p).matrices(v);
+        assert!((k[(0, 0)] - pk0[(0, 0)]).abs() > 1.0);
+        assert!((c[(1, 1)] - pc0[(1, 1)]).abs() > 1.0);
+    }
+}
+
+#[test]
+fn critical_speeds_by_both_routes() {
+    let p = Wheelset::paper();
+    let gen_eig = p.critical_speed(5.0, 150.0).unwrap();
+    let gen_routh = p.critical_speed_routh(5.0, 150.0).unwrap();
+    assert!((gen_eig.speed - gen_routh.speed).abs() < 1e-7 * gen_eig.speed);
+    let printed = PrintedEq93(p).critical_speed(5.0, 150.0).unwrap();
+    // The paper's figure for its own eq. (93).
+    assert!(
+        (printed.speed * 3.6 - 164.5).abs() < 0.05,
+        "{}",
+        printed.speed * 3.6
+    );
+    let fixed = CorrectedEq93 {
+        params: p,
+        yaw_gravity: true,
+        lateral_creep_damping: true,
+    };
+    let f = fixed.critical_speed(5.0, 150.0).unwrap();
+    assert!((f.speed - gen_eig.speed).abs() < 1e-7 * f.speed);
+    // The literal contact model is a five-state model with roll kept.
+    assert_eq!(
+        WheelsetLiteral::STATE_NAMES,
+        ["y", "psi", "phi", "u3", "u5"]
+    );
+    let lit = WheelsetLiteral::paper().critical_speed(5.0, 150.0).unwrap();
+    assert!(lit.speed < printed.speed);
+}
+
+#[test]
+fn generated_equations_carry_eqs_40_and_89() {
+    let texts: Vec<&str> = Wheelset::EQUATIONS.iter().map(|e| e.text).collect();
+    assert!(texts.contains(&"u1 = lambda*u5/a"), "{texts:?}");
+    assert!(texts.contains(&"phi = lambda*y/a"), "{texts:?}");
+    assert_eq!(Wheelset::STATE_NAMES, ["y", "psi", "u3", "u5"]);
+}
