@@ -244,3 +244,54 @@ fn pendulum_kane_equations_are_the_textbook_ones() {
     assert_eq!(cx.to_text(eqs.forcing[0]), "-g*l*m*sin(q1)");
     let _ = Role::Parameter;
 }
+
+/// A particle in the plane, in Cartesian coordinates about its lowest point
+/// `(x, y - l)` relative to the pivot, held on the circle by the configuration
+/// constraint `x^2 + (y - l)^2 = l^2`: the pendulum again, omega^2 = g/l.
+#[test]
+fn holonomic_constraint_gives_the_pendulum() {
+    use kane_core::mechanics::{ConstraintKind, Integrability};
+    let mut cx = Context::new();
+    let mut model = Model::new(&mut cx, "N");
+    let x = model.coordinate(&mut cx, "x").unwrap();
+    let y = model.coordinate(&mut cx, "y").unwrap();
+    let ux = model.speed(&mut cx, "ux").unwrap();
+    let uy = model.speed(&mut cx, "uy").unwrap();
+    let (uxi, uyi) = (cx.sym(ux), cx.sym(uy));
+    model.rate(x, uxi).unwrap();
+    model.rate(y, uyi).unwrap();
+    let (g, l, m) = (
+        cx.parameter("g").unwrap(),
+        cx.parameter("l").unwrap(),
+        cx.parameter("m").unwrap(),
+    );
+    let n = model.newtonian();
+    let (xi, yi) = (cx.sym(x), cx.sym(y));
+    let z = cx.zero();
+    let ymh = cx.sub(yi, l);
+    let o = model.origin();
+    let p = model.point("P", o, Vector::new(n, [xi, ymh, z])).unwrap();
+    model.particle("bob", p, m).unwrap();
+    let w = cx.mul(m, g);
+    let w = cx.neg(w);
+    model.force(p, Vector::new(n, [z, w, z])).unwrap();
+    let c = cx.parse("x^2 + (y - l)^2 - l^2").unwrap();
+    model.configuration_constraint("circle", c).unwrap();
+    model.dependent(&cx, &[uy]).unwrap();
+    model.small(Orders::new().group("states", 1, &[x, y, ux, uy]));
+    let d = model.derive(&mut cx).unwrap();
+    assert_eq!(d.constraints[0].kind, ConstraintKind::Configuration);
+    assert_eq!(d.constraints[0].integrability, Integrability::Holonomic);
+    let named = [("g", 9.81), ("l", 0.7), ("m", 2.3)];
+    let mut results = Vec::new();
+    for route in [Route::Kinematic, Route::Truncation] {
+        let lin = d.linearize(&mut cx, route).unwrap();
+        let forms = lin.forms(&mut cx).unwrap();
+        let names: Vec<&str> = forms.coordinates.iter().map(|s| cx.name(*s)).collect();
+        assert_eq!(names, ["x"]);
+        let w2 = num(&cx, forms.stiffness[0][0], &named) / num(&cx, forms.mass[0][0], &named);
+        assert!((w2 - 9.81 / 0.7).abs() < 1e-12 * w2, "{route:?}: {w2}");
+        results.push(lin);
+    }
+    assert!(route_difference(&cx, &results[0], &results[1], &named) < 1e-14);
+}

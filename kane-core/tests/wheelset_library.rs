@@ -250,3 +250,54 @@ fn critical_speeds_generated_and_printed() {
         kmh(pr_eig.speed)
     );
 }
+
+/// Truncated components in frame `B` of a vector, as text.
+fn in_b(cx: &mut Context, w: &wheelset::Wheelset, v: &kane_core::mechanics::Vector) -> Vec<String> {
+    let frames = w.model.frames();
+    let b = frames.lookup("B").unwrap();
+    let c = v.express_in(cx, frames, b).unwrap();
+    let orders = w.model_orders(cx);
+    c.iter()
+        .map(|&e| {
+            let t = cx.truncate(e, &orders).unwrap();
+            cx.to_text(t)
+        })
+        .collect()
+}
+
+/// Eqs. (41), (42), (49), (50): the partial angular velocities, the partial velocity of
+/// G for u5, the angular acceleration of D and the acceleration of G, to first order.
+#[test]
+fn partial_velocities_and_accelerations_are_eqs_41_42_49_50() {
+    let mut cx = Context::new();
+    let w = wheelset(&mut cx, Contact::Tangency);
+    let d = w.model.derive(&mut cx).unwrap();
+    let dframe = w.model.frames().lookup("D").unwrap();
+    let g = w.model.lookup_point("G").unwrap();
+    let (pw, _) = d.partial_angular_velocities(&mut cx, dframe).unwrap();
+    assert_eq!(in_b(&mut cx, &w, &pw[0]), ["0", "phi", "1"], "(41) w_1");
+    assert_eq!(
+        in_b(&mut cx, &w, &pw[1]),
+        ["lambda/a", "0", "0"],
+        "(41) w_2"
+    );
+    let (pv, _) = d.partial_velocities(&mut cx, g).unwrap();
+    // (36) prints v_1 = 0. With the contact point where the rail is tangent to the
+    // yawed cone, yawing lowers the centre (by a*lambda*psi^2/2), so the partial
+    // velocity for the yaw rate has the vertical part -a*lambda*psi: the source of the
+    // yaw gravitational stiffness (erratum 1 in the README).
+    assert_eq!(
+        in_b(&mut cx, &w, &pv[0]),
+        ["0", "0", "-a*lambda*psi"],
+        "(36)"
+    );
+    assert_eq!(in_b(&mut cx, &w, &pv[1]), ["psi", "1", "0"], "(42)");
+    let alpha = d.angular_acceleration(&mut cx, dframe).unwrap();
+    assert_eq!(
+        in_b(&mut cx, &w, &alpha),
+        ["-V*u3/r0 + lambda*u5'/a", "0", "u3' + V*lambda*u5/(a*r0)"],
+        "(49)"
+    );
+    let acc = d.acceleration(&mut cx, g).unwrap();
+    assert_eq!(in_b(&mut cx, &w, &acc), ["0", "u5'", "0"], "(50)");
+}

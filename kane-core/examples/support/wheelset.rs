@@ -38,6 +38,21 @@ pub struct Wheelset {
     pub u: Vec<Symbol>,
 }
 
+#[allow(dead_code)]
+impl Wheelset {
+    /// The model's small groups with the speed derivatives joined to the states.
+    pub fn model_orders(&self, cx: &mut Context) -> Orders {
+        let lam = cx.lookup("lambda").unwrap();
+        let mut states: Vec<Symbol> = vec![self.q[3], self.q[4], self.q[1], self.u[2], self.u[4]];
+        for s in [self.u[2], self.u[4]] {
+            states.push(cx.derivative_symbol(s).unwrap());
+        }
+        Orders::new()
+            .group("states", 1, &states)
+            .group("lambda", 1, &[lam])
+    }
+}
+
 /// The section 5 parameters (Ahmadian and Yang 1998), with
 /// `k_psi = 2 b^2 k_x`, `c_psi = 2 b^2 c_x` (eq. (70)) and `W_A = 38492.4 N`.
 #[allow(dead_code)]

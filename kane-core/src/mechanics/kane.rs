@@ -219,6 +219,58 @@ fn stage_with_partials(
 }
 
 impl Derivation<'_> {
+    /// Velocity of `p` in the Newtonian frame with the dependent speeds eliminated.
+    pub fn velocity(&self, cx: &mut Context, p: Point) -> crate::Result<Vector> {
+        let rates = |s: Symbol| self.rate_of(s);
+        Kin::new(self.model, &rates, &self.dependent_pairs, true).velocity(cx, p)
+    }
+
+    /// Angular velocity of `f` in the Newtonian frame with the dependent speeds
+    /// eliminated.
+    pub fn angular_velocity(&self, cx: &mut Context, f: Frame) -> crate::Result<Vector> {
+        let rates = |s: Symbol| self.rate_of(s);
+        Kin::new(self.model, &rates, &self.dependent_pairs, true).omega(cx, f)
+    }
+
+    /// Acceleration of `p` in the Newtonian frame (the time derivative of the
+    /// constrained velocity, in the `u'` of the independent speeds).
+    pub fn acceleration(&self, cx: &mut Context, p: Point) -> crate::Result<Vector> {
+        let rates = |s: Symbol| self.rate_of(s);
+        let mut kin = Kin::new(self.model, &rates, &self.dependent_pairs, true);
+        let v = kin.velocity(cx, p)?;
+        kin.dt(cx, &v)
+    }
+
+    /// Angular acceleration of `f` in the Newtonian frame.
+    pub fn angular_acceleration(&self, cx: &mut Context, f: Frame) -> crate::Result<Vector> {
+        let rates = |s: Symbol| self.rate_of(s);
+        let mut kin = Kin::new(self.model, &rates, &self.dependent_pairs, true);
+        let w = kin.omega(cx, f)?;
+        kin.dt(cx, &w)
+    }
+
+    /// Partial velocities of `p` with respect to the independent speeds, and the
+    /// remainder (eqs. (35)-(38) of Tu 2020).
+    pub fn partial_velocities(
+        &self,
+        cx: &mut Context,
+        p: Point,
+    ) -> crate::Result<(Vec<Vector>, Vector)> {
+        let v = self.velocity(cx, p)?;
+        v.partials(cx, &self.independent)
+    }
+
+    /// Partial angular velocities of `f` with respect to the independent speeds, and
+    /// the remainder (eqs. (31)-(34)).
+    pub fn partial_angular_velocities(
+        &self,
+        cx: &mut Context,
+        f: Frame,
+    ) -> crate::Result<(Vec<Vector>, Vector)> {
+        let w = self.angular_velocity(cx, f)?;
+        w.partials(cx, &self.independent)
+    }
+
     /// Kane's equations, full nonlinear: `Fr + Fr* = 0` for each independent speed,
     /// and the first-order form `M u' = f`.
     pub fn equations(&self, cx: &mut Context) -> Result<KaneEquations> {
