@@ -33,6 +33,27 @@ pub trait LinearModel {
         )
     }
 
+    /// [`LinearModel::critical_speed`] with explicit options (a looser tolerance for
+    /// marginally stable, conservative models, say).
+    fn critical_speed_with(
+        &self,
+        lo: f64,
+        hi: f64,
+        opts: &CriticalSpeedOptions,
+    ) -> Result<Crossing, AnalysisError> {
+        critical_speed(|v| self.state_matrix_dyn(v), lo, hi, opts)
+    }
+
+    /// [`LinearModel::critical_speed_routh`] with explicit options.
+    fn critical_speed_routh_with(
+        &self,
+        lo: f64,
+        hi: f64,
+        opts: &CriticalSpeedOptions,
+    ) -> Result<Crossing, AnalysisError> {
+        critical_speed_routh(|v| self.state_matrix_dyn(v), lo, hi, opts)
+    }
+
     /// The same crossing by the Routh-Hurwitz criterion on the characteristic
     /// polynomial (see [`critical_speed_routh`]).
     fn critical_speed_routh(&self, lo: f64, hi: f64) -> Result<Crossing, AnalysisError> {
