@@ -1,0 +1,81 @@
+//! The macro's own compile-time cost: expanding the wheelset blocks of
+//! `models/src/wheelset.rs` (parse, lower onto kane-core, derive, linearise by both
+//! routes, form, emit), outside the compiler. The macro's modules are compiled into
+//! this benchmark directly (a proc-macro crate exports nothing else).
+
+#![allow(dead_code)]
+
+#[path = "../src/ast.rs"]
+mod ast;
+#[path = "../src/emit.rs"]
+mod emit;
+#[path = "../src/lower.rs"]
+mod lower;
+#[path = "../src/parse.rs"]
+mod parse;
+#[path = "../src/value.rs"]
+mod value;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn expand(input: proc_macro2::TokenStream) -> proc_macro2::TokenStream {
+    let run = || -> syn::Result<proc_macro2::TokenStream> {
+        let decl: ast::ModelDecl = syn::parse2(input)?;
+        let lowered = lower::lower(decl)?;
+        emit::emit(lowered)
+    };
+    run().unwrap_or_else(syn::Error::into_compile_error)
+}
+
+/// The token bodies of every `kane::model! { ... }` in a source file.
+fn blocks(path: &str) -> Vec<(String, proc_macro2::TokenStream)> {
+    let text = std::fs::read_to_string(path).expect("models/src/wheelset.rs");
+    let file = syn::parse_file(&text).expect("the models source parses");
+    file.items
+        .into_iter()
+        .filter_map(|item| match item {
+            syn::Item::Macro(m)
+                if m.mac
+                    .path
+                    .segments
+                    .last()
+                    .is_some_and(|s| s.ident == "model") =>
+            {
+                let name = m
+                    .mac
+                    .tokens
+                    .clone()
+                    .into_iter()
+                    .find_map(|t| match t {
+                        proc_macro2::TokenTree::Ident(i) if i != "pub" && i != "model" => {
+                            Some(i.to_string())
+                        }
+                        _ => None,
+                    })
+                    .unwrap_or_default();
+                Some((name, m.mac.tokens))
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/src/wheelset.rs");
+    let mut g = c.benchmark_group("expand");
+    for (name, tokens) in blocks(path) {
+        let out = expand(tokens.clone());
+        let text = out.to_string();
+        assert!(
+            !text.contains("compile_error"),
+            "{name} does not expand: {text:.300}"
+        );
+        eprintln!("{name}: {} bytes of generated tokens", text.len());
+        g.bench_function(&name, |b| b.iter(|| black_box(expand(tokens.clone()))));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
