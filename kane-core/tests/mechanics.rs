@@ -295,3 +295,29 @@ fn holonomic_constraint_gives_the_pendulum() {
     }
     assert!(route_difference(&cx, &results[0], &results[1], &named) < 1e-14);
 }
+
+/// Kane's method with an auxiliary speed for a non-contributing force: the rod
+/// tension of the simple pendulum, `T = m g cos(q) + m l u^2`.
+#[test]
+fn auxiliary_speed_gives_the_rod_tension() {
+    let mut cx = Context::new();
+    let mut model = pendulum(&mut cx, 1);
+    let p = model.lookup_point("P1").unwrap();
+    let a = model.frames().lookup("A1").unwrap();
+    let ay = model.frames().unit(&cx, a, Axis::Y);
+    let t = cx.parameter("T").unwrap();
+    model.auxiliary_speed(&mut cx, "w", p, ay.clone()).unwrap();
+    let tension = ay.scale(&mut cx, t);
+    model.constraint_force(p, tension).unwrap();
+    let d = model.derive(&mut cx).unwrap();
+    let eqs = d.auxiliary_equations(&mut cx).unwrap();
+    let ts = cx.lookup("T").unwrap();
+    let sol = cx.solve_affine(&eqs, &[ts]).unwrap()[0];
+    let expected = cx.parse("m*g*cos(q1) + m*l*u1^2").unwrap();
+    let diff = cx.sub(sol, expected);
+    let diff = cx.expand(diff).unwrap();
+    assert!(cx.is_zero(diff), "T = {}", cx.to_text(sol));
+    // The ordinary equation does not see the tension.
+    let eq = d.equations(&mut cx).unwrap();
+    assert!(!cx.depends_on(eq.forcing[0], &[ts]));
+}

@@ -301,3 +301,72 @@ fn partial_velocities_and_accelerations_are_eqs_41_42_49_50() {
     let acc = d.acceleration(&mut cx, g).unwrap();
     assert_eq!(in_b(&mut cx, &w, &acc), ["0", "u5'", "0"], "(50)");
 }
+
+/// Normal contact forces by auxiliary speeds (Kane's method for non-contributing
+/// forces): at the operating point both wheels carry
+/// `N = (W_A - 2 f12 sin(lambda)^2 / r0) / (2 cos(lambda))` along their contact normals
+/// (vertical balance with the spin-creep forces `-+f12 xi_sp` of (54), (59), whose
+/// spin creepages are `-+sin(lambda)/r0` there).
+#[test]
+fn normal_contact_forces_at_the_operating_point() {
+    let mut cx = Context::new();
+    let mut w = wheelset(&mut cx, Contact::Tangency);
+    let m = &mut w.model;
+    let (g, p, q) = (
+        m.lookup_point("G").unwrap(),
+        m.lookup_point("P").unwrap(),
+        m.lookup_point("Q").unwrap(),
+    );
+    let (fl, fr) = (
+        m.frames().lookup("l").unwrap(),
+        m.frames().lookup("r").unwrap(),
+    );
+    let l3 = m.frames().unit(&cx, fl, kane_core::mechanics::Axis::Z);
+    let r3 = m.frames().unit(&cx, fr, kane_core::mechanics::Axis::Z);
+    m.auxiliary_speed(&mut cx, "w_L", g, l3.clone()).unwrap();
+    m.auxiliary_speed(&mut cx, "w_R", g, r3.clone()).unwrap();
+    let (nl, nr) = (cx.parameter("N_L").unwrap(), cx.parameter("N_R").unwrap());
+    let fl_v = l3.scale(&mut cx, nl);
+    let fr_v = r3.scale(&mut cx, nr);
+    m.constraint_force(p, fl_v).unwrap();
+    m.constraint_force(q, fr_v).unwrap();
+    let d = w.model.derive(&mut cx).unwrap();
+    let eqs = d.auxiliary_equations(&mut cx).unwrap();
+    let unknowns = [cx.lookup("N_L").unwrap(), cx.lookup("N_R").unwrap()];
+    let mut split = Vec::new();
+    for &e in &eqs {
+        split.push(cx.linear_coefficients(e, &unknowns).unwrap());
+    }
+    let params = paper_parameters();
+    let v = 30.0;
+    // Operating point: every coordinate, speed, rate and time at zero, V given.
+    let at = |s: Symbol| {
+        let n = cx.name(s);
+        if n == "V" {
+            return Some(v);
+        }
+        Some(params.iter().find(|p| p.0 == n).map_or(0.0, |p| p.1))
+    };
+    let mut a = [[0.0; 2]; 2];
+    let mut b = [0.0; 2];
+    for (i, (coeffs, rest)) in split.iter().enumerate() {
+        for j in 0..2 {
+            a[i][j] = cx.eval(coeffs[j], &at).unwrap();
+        }
+        b[i] = -cx.eval(*rest, &at).unwrap();
+    }
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let n_l = (b[0] * a[1][1] - a[0][1] * b[1]) / det;
+    let n_r = (a[0][0] * b[1] - b[0] * a[1][0]) / det;
+    let get = |n: &str| params.iter().find(|p| p.0 == n).unwrap().1;
+    let (wa, f12, r0, lam) = (get("W_A"), get("f12"), get("r0"), get("lambda"));
+    let expected = (wa - 2.0 * f12 * lam.sin().powi(2) / r0) / (2.0 * lam.cos());
+    assert!(
+        (n_l - expected).abs() < 1e-9 * expected,
+        "N_L = {n_l}, expected {expected}"
+    );
+    assert!(
+        (n_r - expected).abs() < 1e-9 * expected,
+        "N_R = {n_r}, expected {expected}"
+    );
+}

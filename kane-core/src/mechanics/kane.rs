@@ -80,10 +80,11 @@ pub(crate) fn generalized_forces(
     full: &mut Kin<'_>,
     acc: &mut Kin<'_>,
     stage: &Stage<'_>,
+    speeds: &[Symbol],
+    with_constraint_forces: bool,
 ) -> Result<(Vec<Id>, Vec<Id>)> {
     let model = d.model;
     let frames = &model.frames;
-    let speeds = &d.independent;
     let n = speeds.len();
     let mut points: BTreeMap<Point, Staged> = BTreeMap::new();
     let mut rotations: BTreeMap<Frame, Staged> = BTreeMap::new();
@@ -92,7 +93,12 @@ pub(crate) fn generalized_forces(
     let mut active: Vec<Vec<Id>> = vec![Vec::new(); n];
     let mut inertia: Vec<Vec<Id>> = vec![Vec::new(); n];
 
-    for (p, f) in &model.forces {
+    let extra: &[(Point, Vector)] = if with_constraint_forces {
+        &model.constraint_forces
+    } else {
+        &[]
+    };
+    for (p, f) in model.forces.iter().chain(extra) {
         staged_velocity(cx, full, stage, speeds, &mut points, *p)?;
         let f = f.subs(cx, &load_pairs)?;
         let f = stage.vector(cx, &f)?;
@@ -277,8 +283,15 @@ impl Derivation<'_> {
         let rates = |s: Symbol| self.rate_of(s);
         let mut full = Kin::new(self.model, &rates, &self.dependent_pairs, true);
         let mut acc = Kin::new(self.model, &rates, &self.dependent_pairs, true);
-        let (active, inertia) =
-            generalized_forces(cx, self, &mut full, &mut acc, &Stage::IDENTITY)?;
+        let (active, inertia) = generalized_forces(
+            cx,
+            self,
+            &mut full,
+            &mut acc,
+            &Stage::IDENTITY,
+            &self.independent,
+            false,
+        )?;
         let (mass, forcing) = self.first_order(cx, &active, &inertia)?;
         Ok(KaneEquations {
             speeds: self.independent.clone(),
@@ -287,6 +300,37 @@ impl Derivation<'_> {
             mass,
             forcing,
         })
+    }
+
+    /// Kane's equations of the auxiliary speeds (see [`Model::auxiliary_speed`]),
+    /// full nonlinear, with the auxiliary speeds and their rates set to zero: one
+    /// expression `Fr + Fr* = 0` per auxiliary speed, affine in the constraint forces'
+    /// unknowns, to be solved for them (e.g. with [`Context::solve_affine`]).
+    ///
+    /// [`Model::auxiliary_speed`]: crate::mechanics::Model::auxiliary_speed
+    pub fn auxiliary_equations(&self, cx: &mut Context) -> Result<Vec<Id>> {
+        let aux: Vec<Symbol> = self.model.auxiliary.iter().map(|a| a.0).collect();
+        let rates = |s: Symbol| self.rate_of(s);
+        let mut full = Kin::new(self.model, &rates, &self.dependent_pairs, true);
+        full.with_auxiliary = true;
+        let mut acc = Kin::new(self.model, &rates, &self.dependent_pairs, true);
+        acc.with_auxiliary = true;
+        let (active, inertia) =
+            generalized_forces(cx, self, &mut full, &mut acc, &Stage::IDENTITY, &aux, true)?;
+        let mut zero = Vec::new();
+        for &w in &aux {
+            let z = cx.zero();
+            zero.push((cx.sym(w), z));
+            if let Some(d) = cx.derivative_symbol(w) {
+                zero.push((cx.sym(d), z));
+            }
+        }
+        let sums: Vec<Id> = active
+            .iter()
+            .zip(&inertia)
+            .map(|(&a, &i)| cx.add(a, i))
+            .collect();
+        cx.subs_all(&sums, &zero)
     }
 
     /// Split `Fr + Fr* = 0` into `M u' = f`.

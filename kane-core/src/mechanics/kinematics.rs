@@ -18,6 +18,8 @@ pub(crate) struct Kin<'a> {
     /// When false, declared angular velocities and velocities are ignored: the chain
     /// of rotations and the positions give them in the coordinate rates.
     use_declared: bool,
+    /// Add the auxiliary speeds to the velocities.
+    pub(crate) with_auxiliary: bool,
     omega: BTreeMap<Frame, Vector>,
     vel: BTreeMap<Point, Vector>,
 }
@@ -34,6 +36,7 @@ impl<'a> Kin<'a> {
             rates,
             subs,
             use_declared,
+            with_auxiliary: false,
             omega: BTreeMap::new(),
             vel: BTreeMap::new(),
         }
@@ -99,6 +102,16 @@ impl<'a> Kin<'a> {
             }
             _ => self.position_velocity(cx, p)?,
         };
+        let mut v = v;
+        if self.with_auxiliary {
+            for (w, at, e) in &self.model.auxiliary {
+                if *at == p {
+                    let wi = cx.sym(*w);
+                    let extra = e.scale(cx, wi);
+                    v = v.add(cx, &extra);
+                }
+            }
+        }
         self.vel.insert(p, v.clone());
         Ok(v)
     }

@@ -134,7 +134,15 @@ impl Derivation<'_> {
                     self.dependent_pairs.iter().map(|p| p.0).zip(sols).collect();
                 composite.extend_from_slice(&shift);
                 let mut acc = Kin::new(self.model, &rates_lin, &composite, true);
-                generalized_forces(cx, self, &mut full, &mut acc, &stage)?
+                generalized_forces(
+                    cx,
+                    self,
+                    &mut full,
+                    &mut acc,
+                    &stage,
+                    &self.independent,
+                    false,
+                )?
             }
         };
         let equations: Vec<Id> = active

@@ -100,6 +100,11 @@ pub struct Model {
     pub(crate) small: Orders,
     pub(crate) operating_point: Vec<(Symbol, Id)>,
     pub(crate) time: Option<Symbol>,
+    /// Auxiliary speeds: `(w, point, direction)` adds `w * direction` to the point's
+    /// velocity (and so to every point whose velocity is built from it).
+    pub(crate) auxiliary: Vec<(Symbol, Point, Vector)>,
+    /// Non-contributing (constraint) forces, which enter only the auxiliary equations.
+    pub(crate) constraint_forces: Vec<(Point, Vector)>,
 }
 
 impl Model {
@@ -125,6 +130,8 @@ impl Model {
             small: Orders::new(),
             operating_point: Vec::new(),
             time: None,
+            auxiliary: Vec::new(),
+            constraint_forces: Vec::new(),
         }
     }
 
@@ -421,6 +428,38 @@ impl Model {
         self.frames.check(frame)?;
         self.check_vector(&t)?;
         self.torques.push((frame, t));
+        Ok(())
+    }
+
+    /// An auxiliary generalised speed `w` (Kane's method for non-contributing forces):
+    /// it adds `w * direction` to the velocity of `point` and of every point built
+    /// from it, and is zero in the actual motion. Its Kane equation
+    /// ([`Derivation::auxiliary_equations`](crate::mechanics::Derivation::auxiliary_equations))
+    /// brings in the constraint forces declared with [`Model::constraint_force`].
+    pub fn auxiliary_speed(
+        &mut self,
+        cx: &mut Context,
+        name: &str,
+        point: Point,
+        direction: Vector,
+    ) -> Result<Symbol> {
+        self.check_point(point)?;
+        self.check_vector(&direction)?;
+        let w = cx.symbol(name, Role::Speed)?;
+        if self.speeds.contains(&w) || self.auxiliary.iter().any(|a| a.0 == w) {
+            return Err(Error::DuplicateName { name: name.into() });
+        }
+        self.auxiliary.push((w, point, direction));
+        Ok(w)
+    }
+
+    /// A non-contributing force at `point` (a contact normal force, say): it does no
+    /// work in the motion the constraints allow, so it enters only the auxiliary
+    /// equations, where it can be solved for.
+    pub fn constraint_force(&mut self, point: Point, f: Vector) -> Result<()> {
+        self.check_point(point)?;
+        self.check_vector(&f)?;
+        self.constraint_forces.push((point, f));
         Ok(())
     }
 
