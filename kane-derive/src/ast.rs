@@ -117,8 +117,6 @@ pub enum Item {
         name: Ident,
         /// `field: value` pairs.
         fields: Vec<(Ident, Expr)>,
-        /// Span of the braces.
-        span: Span,
     },
     /// `particle name { point: P, mass: m }`.
     Particle {
@@ -126,8 +124,6 @@ pub enum Item {
         name: Ident,
         /// `field: value` pairs.
         fields: Vec<(Ident, Expr)>,
-        /// Span of the braces.
-        span: Span,
     },
     /// `constraint label: lhs == rhs;` or `holonomic label: lhs == rhs;`.
     Constraint(ConstraintDecl),

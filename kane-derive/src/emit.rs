@@ -2,9 +2,9 @@
 //! linearises them by both routes (which must agree), forms the linear equations, and
 //! this module turns them into nalgebra functions, equation texts and docs.
 
-use crate::lower::Lowered;
-use kane_core::mechanics::{Derivation, Route};
-use kane_core::{Context, Id, Symbol};
+use crate::lower::{Lowered, Sites, internal};
+use kane_core::mechanics::{Derivation, LinearForms, Route};
+use kane_core::{Context, Error, Id, Symbol};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
 
@@ -15,8 +15,191 @@ struct Eq {
     latex: String,
 }
 
-fn fail(span: Span, what: &str, e: kane_core::Error) -> syn::Error {
-    syn::Error::new(span, format!("{what}: {e}"))
+/// The stages of the derivation, for messages.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    Derive,
+    Linearise,
+    Forms,
+    Other,
+}
+
+impl Sites {
+    /// Where a declared name was written, or the model's name.
+    fn name(&self, n: &str) -> Span {
+        self.names.get(n).copied().unwrap_or(self.model)
+    }
+
+    /// The statement that sets the operating point: `operating`, else `small`.
+    fn operating_point(&self) -> Span {
+        self.operating.or(self.small).unwrap_or(self.model)
+    }
+
+    /// An error of the derivation stage, spanned on the statement it is about.
+    fn error(&self, stage: Stage, what: &str, e: Error) -> syn::Error {
+        let at = |span: Span, msg: String| syn::Error::new(span, msg);
+        match (&e, stage) {
+            (Error::SingularSystem { unknowns, rank }, Stage::Derive) => at(
+                self.independent.unwrap_or(self.model),
+                format!(
+                    "the constraints do not determine the dependent speeds: no pivot for {} \
+                     (rank {rank}); two constraints are proportional (one is redundant), or \
+                     these speeds do not enter the constraints independently: remove the \
+                     redundant constraint, or choose other speeds in `independent {{ .. }}`",
+                    unknowns
+                        .iter()
+                        .map(|u| format!("`{u}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ),
+            (Error::NotLinear { term, symbols }, Stage::Derive) => at(
+                self.constraints.first().map_or(self.model, |c| c.span),
+                format!(
+                    "the constraints are not linear in the speeds {}: offending term {term}; a \
+                     velocity constraint is `a1*u1 + ... + b == 0`",
+                    symbols.join(", ")
+                ),
+            ),
+            (Error::NotLinear { term, .. }, Stage::Linearise) => at(
+                self.small.unwrap_or(self.model),
+                format!(
+                    "the linearised equations keep the term {term}, which is not linear in the \
+                     small quantities: keep the small groups to order 1, e.g. `states: 1 [..]`"
+                ),
+            ),
+            (Error::UndeterminedRates { coordinates }, _) => {
+                let mut all: Option<syn::Error> = None;
+                for q in coordinates {
+                    let one = at(
+                        self.name(q),
+                        format!(
+                            "the speeds do not determine the rate of `{q}`: declare \
+                             `rate({q}) = ...`, or an `ang_vel(..)` or `vel(..)` that involves it"
+                        ),
+                    );
+                    match &mut all {
+                        Some(a) => a.combine(one),
+                        None => all = Some(one),
+                    }
+                }
+                all.unwrap_or_else(|| at(self.model, format!("{what}: {e}")))
+            }
+            (Error::NoVelocity { point }, _) => at(self.name(point), e.to_string()),
+            (Error::NotEquilibrium { equation, residual }, _) => at(
+                self.operating_point(),
+                format!(
+                    "the operating point is not an equilibrium: the equation of `{equation}` \
+                     keeps the constant term `{residual}` with the small quantities at zero; a \
+                     constant force or torque that nothing balances there does this: balance \
+                     or remove it, or linearise about the point where it is balanced (give \
+                     the coordinates their values there in `operating {{ .. }}`)"
+                ),
+            ),
+            (Error::NotAnalytic { .. }, _) => at(
+                self.operating_point(),
+                format!(
+                    "{e}: a small quantity is in a denominator or under a root; choose \
+                     another operating point or other small quantities"
+                ),
+            ),
+            (Error::BadModel { reason }, _) => {
+                if let Some(c) = self
+                    .constraints
+                    .iter()
+                    .find(|c| reason.contains(&format!("constraint `{}`", c.label)))
+                {
+                    return at(c.span, reason.clone());
+                }
+                if reason.contains("is not small") {
+                    return at(self.small.unwrap_or(self.model), reason.clone());
+                }
+                if reason.contains("no small quantities") {
+                    return at(
+                        self.model,
+                        "no small quantities are declared: declare the states (and any small \
+                         parameter) to linearise about, e.g. `small { states: 1 [q, u] }`"
+                            .into(),
+                    );
+                }
+                at(self.model, format!("{what}: {e}"))
+            }
+            (Error::Internal { .. }, _) => at(self.model, e.to_string()),
+            _ => at(self.model, format!("{what}: {e}")),
+        }
+    }
+}
+
+/// True when every matrix of the forms has the size its rows and columns name, so
+/// the indexing below cannot go out of bounds.
+fn shapes_agree(f: &LinearForms) -> bool {
+    let shape = |m: &[Vec<Id>], r: usize, c: usize| m.len() == r && m.iter().all(|x| x.len() == c);
+    let (nu, nq) = (f.speeds.len(), f.coordinates.len());
+    shape(&f.mass, nu, nu)
+        && shape(&f.damping, nu, nu)
+        && shape(&f.stiffness, nu, nq)
+        && shape(&f.rates_speeds, nq, nu)
+        && shape(&f.rates_coordinates, nq, nq)
+        && f.second_order.as_ref().is_none_or(|so| {
+            let n = so.coordinates.len();
+            shape(&so.mass, n, n) && shape(&so.damping, n, n) && shape(&so.stiffness, n, n)
+        })
+}
+
+/// Why a model has no second-order form: the state coordinates whose linearised rate
+/// is not a single speed of their own, or the speeds that are no coordinate's rate.
+fn no_second_order(cx: &Context, forms: &LinearForms) -> String {
+    let z = cx.zero();
+    let speed_ids: Vec<Id> = forms.speeds.iter().map(|u| cx.sym(*u)).collect();
+    let coord_ids: Vec<Id> = forms.coordinates.iter().map(|q| cx.sym(*q)).collect();
+    let mut why: Vec<String> = Vec::new();
+    let mut owned = vec![false; forms.speeds.len()];
+    for (k, q) in forms.coordinates.iter().enumerate() {
+        let (Some(t), Some(r)) = (forms.rates_speeds.get(k), forms.rates_coordinates.get(k)) else {
+            continue;
+        };
+        let nz: Vec<usize> = (0..t.len()).filter(|&j| !cx.is_zero(t[j])).collect();
+        let coupled = r.iter().any(|&x| !cx.is_zero(x));
+        if let ([j], false) = (&nz[..], coupled)
+            && let Some(o) = owned.get_mut(*j)
+            && !*o
+        {
+            *o = true;
+            continue;
+        }
+        let mut terms: Vec<(Id, Id)> = t.iter().copied().zip(speed_ids.iter().copied()).collect();
+        terms.extend(r.iter().copied().zip(coord_ids.iter().copied()));
+        why.push(format!(
+            "`{q}` stays in the state with the rate `{q}' = {}`",
+            cx.to_text_linear(&terms, z),
+            q = cx.name(*q)
+        ));
+    }
+    if why.is_empty() {
+        let lone: Vec<String> = forms
+            .speeds
+            .iter()
+            .zip(&owned)
+            .filter(|(_, o)| !**o)
+            .map(|(u, _)| format!("`{}`", cx.name(*u)))
+            .collect();
+        if !lone.is_empty() {
+            why.push(format!(
+                "{} {} not the rate of a coordinate of the state",
+                lone.join(", "),
+                if lone.len() == 1 { "is" } else { "are" }
+            ));
+        }
+    }
+    if why.is_empty() {
+        why.push("the speeds are not the coordinate rates to first order".into());
+    }
+    format!(
+        "this model has no second-order form `M q'' + C q' + K q = 0`: {}, not a speed of its \
+         own (e.g. a nonholonomic coordinate, or one driven by another coordinate); emit \
+         `state_matrix` instead (the first-order form `x' = A x`)",
+        why.join("; ")
+    )
 }
 
 /// How each symbol reads in a generated function body.
@@ -52,33 +235,41 @@ fn code(
     cx: &Context,
     exprs: &[Id],
     syms: &Symbols<'_>,
-    span: Span,
+    sites: &Sites,
+    what: &str,
 ) -> syn::Result<(TokenStream, Vec<TokenStream>)> {
+    let span = sites.model;
     let src = cx
         .to_rust_source(exprs, &|s| syms.source(s))
-        .map_err(|e| fail(span, "cannot emit Rust", e))?;
+        .map_err(|e| sites.error(Stage::Other, "cannot emit Rust", e))?;
     if src.bindings.contains("__kane_unbound")
         || src.outputs.iter().any(|o| o.contains("__kane_unbound"))
     {
         let free = cx.free_symbols(exprs);
-        let names: Vec<&str> = free
+        let mut all: Option<syn::Error> = None;
+        for s in free
             .iter()
             .filter(|s| syms.source(**s).starts_with("__kane_unbound"))
-            .map(|s| cx.name(*s))
-            .collect();
-        return Err(syn::Error::new(
-            span,
-            format!(
-                "the linearised equations still contain {}: declare them small, or as \
-                 parameters, or give them an operating value",
-                names.join(", ")
-            ),
-        ));
+        {
+            let n = cx.name(*s);
+            let one = syn::Error::new(
+                sites.name(n.trim_end_matches('\'')),
+                format!(
+                    "{what} contain `{n}`, which is neither a parameter nor in the state: \
+                     declare it small (in `small {{ .. }}`) so that it is linearised about \
+                     zero, or give it an operating value in `operating {{ .. }}`"
+                ),
+            );
+            match &mut all {
+                Some(a) => a.combine(one),
+                None => all = Some(one),
+            }
+        }
+        return Err(all.unwrap_or_else(|| internal(span, "an unbound symbol with no name")));
     }
     let lex = |s: &str| -> syn::Result<TokenStream> {
-        s.parse().map_err(|e| {
-            syn::Error::new(span, format!("internal: generated Rust does not lex: {e}"))
-        })
+        s.parse()
+            .map_err(|e| internal(span, &format!("generated Rust does not lex: {e}")))
     };
     Ok((
         lex(&src.bindings)?,
@@ -111,33 +302,40 @@ fn doc_block(title: &str, eqs: &[&Eq]) -> TokenStream {
 
 /// Derive, linearise (both routes, cross-checked) and emit.
 pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
-    let span = low.name.span();
+    let sites = low.sites.clone();
+    let span = sites.model;
     let env = &mut low.env;
     let cx = &mut env.cx;
     let d: Derivation<'_> = env
         .model
         .derive(cx)
-        .map_err(|e| fail(span, "cannot derive the model", e))?;
+        .map_err(|e| sites.error(Stage::Derive, "cannot derive the model", e))?;
     let lin = d
         .linearize(cx, Route::Truncation)
-        .map_err(|e| fail(span, "cannot linearise the model", e))?;
+        .map_err(|e| sites.error(Stage::Linearise, "cannot linearise the model", e))?;
     let check = d.linearize(cx, Route::Kinematic).map_err(|e| {
-        fail(
-            span,
+        sites.error(
+            Stage::Linearise,
             "cannot linearise the model by Kane's kinematic route",
             e,
         )
     })?;
+    if lin.equations.len() != check.equations.len() {
+        return Err(internal(
+            span,
+            "the two linearisation routes give different numbers of equations",
+        ));
+    }
     for (a, b) in lin.equations.iter().zip(&check.equations) {
         let diff = cx.sub(*a, *b);
         let diff = cx
             .expand(diff)
-            .map_err(|e| fail(span, "cannot compare the routes", e))?;
+            .map_err(|e| sites.error(Stage::Other, "cannot compare the routes", e))?;
         if !cx.is_zero(diff) {
-            return Err(syn::Error::new(
+            return Err(internal(
                 span,
-                format!(
-                    "internal: the two linearisation routes disagree by {} (please report)",
+                &format!(
+                    "the two linearisation routes disagree by {}",
                     cx.to_text_short(diff)
                 ),
             ));
@@ -145,15 +343,26 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     }
     let forms = lin
         .forms(cx)
-        .map_err(|e| fail(span, "cannot form the linear equations", e))?;
-    let nonlinear = if low.emit.nonlinear {
-        Some(
-            d.equations(cx)
-                .map_err(|e| fail(span, "cannot derive the nonlinear equations", e))?,
-        )
-    } else {
-        None
-    };
+        .map_err(|e| sites.error(Stage::Forms, "cannot form the linear equations", e))?;
+    if !shapes_agree(&forms) {
+        return Err(internal(
+            span,
+            "kane-core returned linear forms of inconsistent shapes",
+        ));
+    }
+    if let Some(at) = low.emit.second_order_requested
+        && forms.second_order.is_none()
+    {
+        return Err(syn::Error::new(at, no_second_order(cx, &forms)));
+    }
+    let nonlinear =
+        if low.emit.nonlinear {
+            Some(d.equations(cx).map_err(|e| {
+                sites.error(Stage::Other, "cannot derive the nonlinear equations", e)
+            })?)
+        } else {
+            None
+        };
 
     let params: Vec<Symbol> = low.params.iter().map(|p| p.1).collect();
     let speed = low.speed.as_ref().map(|s| s.1);
@@ -185,14 +394,13 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         });
     }
     let first_order_start = eqs.len();
-    let accel: Vec<Id> = forms
-        .speeds
-        .iter()
-        .map(|u| {
-            let d = cx.derivative_symbol(*u).expect("speeds have derivatives");
-            cx.sym(d)
-        })
-        .collect();
+    let mut accel: Vec<Id> = Vec::with_capacity(forms.speeds.len());
+    for u in &forms.speeds {
+        let d = cx
+            .derivative_symbol(*u)
+            .ok_or_else(|| internal(span, "a speed without a derivative symbol"))?;
+        accel.push(cx.sym(d));
+    }
     let speed_ids: Vec<Id> = forms.speeds.iter().map(|u| cx.sym(*u)).collect();
     let coord_ids: Vec<Id> = forms.coordinates.iter().map(|q| cx.sym(*q)).collect();
     for (r, u) in forms.speeds.iter().enumerate() {
@@ -266,8 +474,10 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         for q in &so.coordinates {
             let v = cx
                 .derivative_symbol(*q)
-                .expect("coordinates have derivatives");
-            let a = cx.derivative_symbol(v).expect("rates have derivatives");
+                .ok_or_else(|| internal(span, "a coordinate without a derivative symbol"))?;
+            let a = cx
+                .derivative_symbol(v)
+                .ok_or_else(|| internal(span, "a rate without a derivative symbol"))?;
             dd.push(cx.sym(a));
             d1.push(cx.sym(v));
             d0.push(cx.sym(*q));
@@ -312,7 +522,13 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     ] {
         all_linear.extend(m.iter().flatten().copied());
     }
-    let (lb, lo) = code(cx, &all_linear, &msyms, span)?;
+    let (lb, lo) = code(cx, &all_linear, &msyms, &sites, "the linear equations")?;
+    if lo.len() != 2 * nu * nu + 2 * nu * nq + nq * nq {
+        return Err(internal(
+            span,
+            "the linear matrices have inconsistent shapes",
+        ));
+    }
     let mut at = 0;
     let mut take = |n: usize| {
         let s = lo[at..at + n].to_vec();
@@ -391,7 +607,13 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         for m in [&so.mass, &so.damping, &so.stiffness] {
             ex.extend(m.iter().flatten().copied());
         }
-        let (b2, o2) = code(cx, &ex, &msyms, span)?;
+        let (b2, o2) = code(cx, &ex, &msyms, &sites, "the second-order equations")?;
+        if o2.len() != 3 * n * n {
+            return Err(internal(
+                span,
+                "the second-order matrices have inconsistent shapes",
+            ));
+        }
         let sec_docs: Vec<&Eq> = eqs[second_start..second_end].iter().collect();
         let ty = matrix_ty(n, n);
         for (i, (fname, what)) in [
@@ -435,7 +657,13 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         let mut ex: Vec<Id> = d.constrained_kinematic.iter().map(|p| p.1).collect();
         ex.extend(nl.mass.iter().flatten());
         ex.extend(&nl.forcing);
-        let (bn, on) = code(cx, &ex, &nsyms, span)?;
+        let (bn, on) = code(cx, &ex, &nsyms, &sites, "the nonlinear equations")?;
+        if on.len() != n_q + n_u * n_u + n_u {
+            return Err(internal(
+                span,
+                "the nonlinear equations have inconsistent shapes",
+            ));
+        }
         let kde = &on[..n_q];
         let kde_index: Vec<usize> = (0..n_q).collect();
         let mval = matrix_value(n_u, n_u, &on[n_q..n_q + n_u * n_u]);

@@ -3,10 +3,11 @@
 //! mechanics itself; kane-core derives everything.
 
 use crate::ast::{ConstraintDecl, Item, ModelDecl, Named, Target};
-use crate::value::{Binding, Env, Value, axis};
+use crate::value::{Binding, Env, POISONED, Value, axis, caret, close, distance, text};
 use kane_core::mechanics::{Inertia, Model, Vector};
-use kane_core::{Context, Orders, Role, Symbol};
-use std::collections::BTreeMap;
+use kane_core::{Context, Id, Orders, Role, Symbol};
+use proc_macro2::Span;
+use std::collections::{BTreeMap, BTreeSet};
 use syn::spanned::Spanned;
 use syn::{Expr, Ident};
 
@@ -19,6 +20,35 @@ pub struct Emit {
     pub state_matrix: bool,
     /// `rhs`: the full nonlinear first-order equations.
     pub nonlinear: bool,
+    /// The `second_order` token when it was asked for explicitly in `emit { .. }`
+    /// (then a model without that form is an error, not a silent omission).
+    pub second_order_requested: Option<Span>,
+}
+
+/// A declared constraint, for mapping derivation errors back to it.
+#[derive(Clone)]
+pub struct ConstraintSite {
+    /// Its label, as kane-core names it.
+    pub label: String,
+    /// The label's span.
+    pub span: Span,
+}
+
+/// Where statements were written, for errors of the derivation stage.
+#[derive(Clone)]
+pub struct Sites {
+    /// The constraints, in order.
+    pub constraints: Vec<ConstraintSite>,
+    /// The `independent { .. }` list (its first name).
+    pub independent: Option<Span>,
+    /// The `small { .. }` block (its first group's name).
+    pub small: Option<Span>,
+    /// The `operating { .. }` block (its first name).
+    pub operating: Option<Span>,
+    /// The model's name.
+    pub model: Span,
+    /// Where each name was declared.
+    pub names: BTreeMap<String, Span>,
 }
 
 /// A declaration lowered onto kane-core.
@@ -41,27 +71,64 @@ pub struct Lowered {
     pub speeds: Vec<(Named, Symbol)>,
     /// What to emit.
     pub emit: Emit,
+    /// Where things were declared.
+    pub sites: Sites,
 }
 
-fn err(span: impl Spanned, msg: impl Into<String>) -> syn::Error {
-    syn::Error::new(span.span(), msg.into())
+/// An error spanned on all of `tokens` (first to last token).
+fn err(tokens: impl quote::ToTokens, msg: impl Into<String>) -> syn::Error {
+    syn::Error::new_spanned(tokens, msg.into())
 }
 
-fn core(span: impl Spanned, e: kane_core::Error) -> syn::Error {
-    syn::Error::new(span.span(), e.to_string())
+fn core(tokens: impl quote::ToTokens, e: kane_core::Error) -> syn::Error {
+    syn::Error::new_spanned(tokens, e.to_string())
 }
 
-/// Collects errors so that one compile reports all of them.
+/// Collects errors so that one compile reports all of them. An error that only
+/// repeats an earlier one (the use of a name whose declaration failed) is dropped.
 #[derive(Default)]
 struct Errors(Option<syn::Error>);
 
 impl Errors {
     fn push(&mut self, e: syn::Error) {
+        if e.to_string() == POISONED {
+            return;
+        }
         match &mut self.0 {
             Some(all) => all.combine(e),
             None => self.0 = Some(e),
         }
     }
+}
+
+/// The names an item declares (poisoned when the item fails).
+fn declared(item: &Item) -> Vec<Ident> {
+    match item {
+        Item::Parameters(l) | Item::Coordinates(l) | Item::Speeds(l) => {
+            l.iter().map(|n| n.name.clone()).collect()
+        }
+        Item::Speed(n) => vec![n.name.clone()],
+        Item::Time(t) => vec![t.clone()],
+        Item::Frame { name, .. } | Item::Point { name, .. } | Item::Let { name, .. } => {
+            vec![name.clone()]
+        }
+        _ => Vec::new(),
+    }
+}
+
+fn plural(n: usize, one: &str, many: &str) -> String {
+    if n == 1 {
+        format!("{n} {one}")
+    } else {
+        format!("{n} {many}")
+    }
+}
+
+fn names(cx: &Context, syms: &[Symbol]) -> String {
+    syms.iter()
+        .map(|s| format!("`{}`", cx.name(*s)))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Lower a model declaration.
@@ -79,6 +146,9 @@ pub fn lower(decl: ModelDecl) -> syn::Result<Lowered> {
         cx,
         model,
         names: BTreeMap::new(),
+        spans: BTreeMap::new(),
+        poisoned: BTreeSet::new(),
+        newtonian: n_name.clone(),
     };
     let n_ident = newtonian.unwrap_or_else(|| Ident::new("N", decl.name.span()));
     let nf = env.model.newtonian();
@@ -90,6 +160,7 @@ pub fn lower(decl: ModelDecl) -> syn::Result<Lowered> {
         "point",
     )?;
 
+    let model_span = decl.name.span();
     let mut out = Lowered {
         env,
         docs: decl.docs,
@@ -103,29 +174,74 @@ pub fn lower(decl: ModelDecl) -> syn::Result<Lowered> {
             second_order: true,
             state_matrix: true,
             nonlinear: true,
+            second_order_requested: None,
+        },
+        sites: Sites {
+            constraints: Vec::new(),
+            independent: None,
+            small: None,
+            operating: None,
+            model: model_span,
+            names: BTreeMap::new(),
         },
     };
     let mut errors = Errors::default();
-    let mut independent: Option<(Vec<Ident>, proc_macro2::Span)> = None;
+    let mut independent: Option<(Vec<Ident>, Span)> = None;
+    let mut seen = Seen::default();
     for item in decl.items {
-        if let Err(e) = out.item(item, &mut independent) {
+        let names = declared(&item);
+        let taken: Vec<bool> = names
+            .iter()
+            .map(|n| out.env.names.contains_key(&n.to_string()))
+            .collect();
+        // A name that is taken is reported before kane-core sees the statement.
+        let free = names.iter().try_for_each(|n| out.env.check_free(n));
+        if let Err(e) = free.and_then(|()| out.item(item, &mut independent, &mut seen)) {
             errors.push(e);
+            // Names this statement failed to declare, or declared again: their later
+            // uses would only repeat this error.
+            for (n, was) in names.iter().zip(taken) {
+                if was || !out.env.names.contains_key(&n.to_string()) {
+                    out.env.poison(n);
+                }
+            }
         }
     }
-    if let Some((ind, span)) = independent {
-        if let Err(e) = out.set_independent(&ind, span) {
-            errors.push(e);
+    if out.env.model.speeds().is_empty() {
+        if errors.0.is_none() {
+            errors.push(err(
+                &out.name,
+                "the model declares no speeds: add `speeds { u1, ... }` (and how the \
+                 coordinates move with them, e.g. `rate(q) = u1;`)",
+            ));
         }
-    } else if errors.0.is_none() && out.env.model.speeds().is_empty() {
-        errors.push(err(
-            &out.name,
-            "the model declares no speeds: add `speeds { ... }`",
-        ));
+    } else if let Err(e) = out.set_independent(independent.as_ref(), seen.constraints) {
+        errors.push(e);
     }
+    out.sites.names = out.env.spans.clone();
     match errors.0 {
         Some(e) => Err(e),
         None => Ok(out),
     }
+}
+
+/// Statements that may appear once, and counts across statements.
+#[derive(Default)]
+struct Seen {
+    newtonian: bool,
+    small: bool,
+    operating: bool,
+    emit: bool,
+    /// Constraint statements, failed or not (the count is what the user wrote).
+    constraints: usize,
+}
+
+/// An error for a block written twice.
+fn twice(span: Span, what: &str) -> syn::Error {
+    syn::Error::new(
+        span,
+        format!("`{what}` is declared twice: put everything in one `{what} {{ .. }}` block"),
+    )
 }
 
 impl Lowered {
@@ -153,7 +269,8 @@ impl Lowered {
     fn item(
         &mut self,
         item: Item,
-        independent: &mut Option<(Vec<Ident>, proc_macro2::Span)>,
+        independent: &mut Option<(Vec<Ident>, Span)>,
+        seen: &mut Seen,
     ) -> syn::Result<()> {
         match item {
             Item::Parameters(list) => {
@@ -172,7 +289,10 @@ impl Lowered {
                     Role::Parameter,
                     "speed parameter",
                 )?;
-                self.speed = Some((named, s[0]));
+                let Some(&s) = s.first() else {
+                    return Err(internal(&named.name, "no symbol for the speed parameter"));
+                };
+                self.speed = Some((named, s));
             }
             Item::Time(t) => {
                 let s = self
@@ -185,7 +305,15 @@ impl Lowered {
                 }
                 self.env.bind(&t, Binding::Symbol(s), "time")?;
             }
-            Item::Newtonian(_) => {}
+            Item::Newtonian(n) => {
+                if seen.newtonian {
+                    return Err(err(
+                        &n,
+                        "`newtonian` is declared twice: a model has one Newtonian frame",
+                    ));
+                }
+                seen.newtonian = true;
+            }
             Item::Coordinates(list) => {
                 let syms = self.symbols(&list, Role::Coordinate, "coordinate")?;
                 self.coordinates.extend(list.into_iter().zip(syms));
@@ -198,42 +326,68 @@ impl Lowered {
             Item::Point { name, on, expr } => self.point(&name, on.as_ref(), &expr)?,
             Item::Let { name, expr } => {
                 let v = self.env.eval(&expr)?;
-                self.env.bind(&name, Binding::Value(v), "named quantity")?;
+                self.env.bind(&name, Binding::Value(v), "`let` quantity")?;
             }
             Item::Assign { target, span, expr } => self.assign(target, span, &expr)?,
-            Item::Body { name, fields, span } => self.body(&name, &fields, span)?,
-            Item::Particle { name, fields, span } => {
-                let f = Fields::new(&fields, &["point", "mass"], span)?;
+            Item::Body { name, fields } => self.body(&name, &fields)?,
+            Item::Particle { name, fields } => {
+                let f = Fields::new(&fields, PARTICLE_FIELDS, &name, "particle")?;
                 let p = self.env.point(f.get("point")?)?;
-                let m = self.env.scalar(f.get("mass")?)?;
+                let m = self.env.scalar_as(f.get("mass")?, "the mass")?;
                 self.env
                     .model
                     .particle(&name.to_string(), p, m)
                     .map_err(|e| core(&name, e))?;
             }
-            Item::Constraint(c) => self.constraint(c)?,
+            Item::Constraint(c) => {
+                seen.constraints += 1;
+                self.constraint(c)?;
+            }
             Item::Independent(list) => {
-                if independent.is_some() {
-                    return Err(err(
-                        list.first().map_or(self.name.span(), Ident::span),
-                        "`independent` is declared twice",
-                    ));
-                }
                 let span = list.first().map_or(self.name.span(), Ident::span);
+                if independent.is_some() {
+                    return Err(twice(span, "independent"));
+                }
                 *independent = Some((list, span));
             }
             Item::Small(groups) => {
+                let span = groups.first().map_or(self.name.span(), |g| g.name.span());
+                if seen.small {
+                    return Err(twice(span, "small"));
+                }
+                seen.small = true;
+                self.sites.small = Some(span);
                 let mut orders = Orders::new();
+                let mut all: Vec<Symbol> = Vec::new();
                 for g in groups {
-                    let mut syms = Vec::with_capacity(g.symbols.len());
-                    for s in &g.symbols {
-                        let e: Expr = syn::parse_quote!(#s);
-                        syms.push(self.env.symbol(&e)?);
-                    }
                     if g.order == 0 {
                         return Err(syn::Error::new(
                             g.order_span,
-                            "a small group's order must be at least 1",
+                            "a small group's order must be at least 1 (the order kept in its \
+                             symbols, e.g. `states: 1 [q, u]`)",
+                        ));
+                    }
+                    let mut syms = Vec::with_capacity(g.symbols.len());
+                    for s in &g.symbols {
+                        let sym = self.small_symbol(s)?;
+                        if all.contains(&sym) {
+                            return Err(err(
+                                s,
+                                format!(
+                                    "`{s}` is listed twice in `small`: list each symbol in one group"
+                                ),
+                            ));
+                        }
+                        all.push(sym);
+                        syms.push(sym);
+                    }
+                    if syms.is_empty() {
+                        return Err(err(
+                            &g.name,
+                            format!(
+                                "the small group `{}` has no symbols: list them, e.g. `{}: {} [q, u]`",
+                                g.name, g.name, g.order
+                            ),
                         ));
                     }
                     orders = orders.group(&g.name.to_string(), g.order, &syms);
@@ -241,33 +395,49 @@ impl Lowered {
                 self.env.model.small(orders);
             }
             Item::Operating(list) => {
+                let span = list.first().map_or(self.name.span(), |p| p.0.span());
+                if seen.operating {
+                    return Err(twice(span, "operating"));
+                }
+                seen.operating = true;
+                self.sites.operating = Some(span);
+                let mut errors = Errors::default();
                 for (name, value) in list {
-                    let e: Expr = syn::parse_quote!(#name);
-                    let s = self.env.symbol(&e)?;
-                    let v = self.env.scalar(&value)?;
-                    self.env
-                        .model
-                        .operating_value(&self.env.cx, s, v)
-                        .map_err(|e| core(&name, e))?;
+                    if let Err(e) = self.operating(&name, &value) {
+                        errors.push(e);
+                    }
+                }
+                if let Some(e) = errors.0 {
+                    return Err(e);
                 }
             }
             Item::Emit(list) => {
+                let span = list.first().map_or(self.name.span(), Ident::span);
+                if seen.emit {
+                    return Err(twice(span, "emit"));
+                }
+                seen.emit = true;
                 let mut emit = Emit {
                     second_order: false,
                     state_matrix: false,
                     nonlinear: false,
+                    second_order_requested: None,
                 };
                 for f in list {
                     match f.to_string().as_str() {
-                        "second_order" => emit.second_order = true,
+                        "second_order" => {
+                            emit.second_order = true;
+                            emit.second_order_requested = Some(f.span());
+                        }
                         "state_matrix" => emit.state_matrix = true,
                         "nonlinear" => emit.nonlinear = true,
                         other => {
                             return Err(err(
                                 &f,
                                 format!(
-                                    "unknown form `{other}`: expected `second_order`, \
-                                     `state_matrix` or `nonlinear`"
+                                    "unknown form `{other}`{}: expected `second_order`, \
+                                     `state_matrix` or `nonlinear`",
+                                    suggest(other, &["second_order", "state_matrix", "nonlinear"])
                                 ),
                             ));
                         }
@@ -279,36 +449,133 @@ impl Lowered {
         Ok(())
     }
 
+    /// A symbol listed in `small`.
+    fn small_symbol(&self, s: &Ident) -> syn::Result<Symbol> {
+        let key = s.to_string();
+        match self.env.names.get(&key) {
+            Some((Binding::Symbol(sym), what)) => {
+                if *what == "time" {
+                    return Err(err(
+                        s,
+                        "the time cannot be small: list coordinates, speeds and parameters",
+                    ));
+                }
+                Ok(*sym)
+            }
+            Some((_, what)) => Err(err(
+                s,
+                format!("`{s}` is a {what}: only coordinates, speeds and parameters can be small"),
+            )),
+            None if self.env.poisoned.contains(&key) => Err(err(s, POISONED)),
+            None => Err(err(
+                s,
+                format!(
+                    "`{s}` is not declared{}: only declared coordinates, speeds and parameters \
+                     can be small",
+                    suggest(
+                        &key,
+                        &self
+                            .env
+                            .names
+                            .iter()
+                            .filter(|(_, (b, _))| matches!(b, Binding::Symbol(_)))
+                            .map(|(n, _)| n.as_str())
+                            .collect::<Vec<_>>()
+                    )
+                ),
+            )),
+        }
+    }
+
+    /// One `name = value` of `operating { .. }`.
+    fn operating(&mut self, name: &Ident, value: &Expr) -> syn::Result<()> {
+        let e: Expr = syn::parse_quote!(#name);
+        let s = self.env.symbol(&e)?;
+        match self.env.kind(&name.to_string()) {
+            Some("speed" | "coordinate") => {}
+            Some(what) => {
+                return Err(err(
+                    name,
+                    format!(
+                        "`{name}` is a {what}: operating values are for speeds and coordinates \
+                         that are not zero at the operating point"
+                    ),
+                ));
+            }
+            None => {}
+        }
+        let v = self.env.scalar_as(value, "an operating value")?;
+        self.env
+            .model
+            .operating_value(&self.env.cx, s, v)
+            .map_err(|e| core(name, e))
+    }
+
     fn frame(&mut self, name: &Ident, expr: &Expr) -> syn::Result<()> {
         let Expr::MethodCall(m) = expr else {
             return Err(err(
                 expr,
-                "a frame is a simple rotation of another: `Parent.rotate(z, angle)` or \
-                 `Parent.rotate_cs(z, cosine, sine)`",
+                format!(
+                    "a frame is a simple rotation of another: `{n}.rotate(z, angle)` or \
+                     `{n}.rotate_cs(z, cosine, sine)`",
+                    n = self.env.newtonian
+                ),
             ));
         };
         let parent = self.env.frame(&m.receiver)?;
+        let pname = text(&m.receiver);
         let args: Vec<&Expr> = m.args.iter().collect();
+        let axis_of = |ax: &Expr| {
+            axis(ax).map_err(|_| {
+                err(
+                    ax,
+                    format!(
+                        "`{}` is not an axis of `{pname}`: rotate about one of its unit \
+                         vectors, written `x`, `y` or `z` (for `{pname}.x`, `{pname}.y`, \
+                         `{pname}.z`)",
+                        text(ax)
+                    ),
+                )
+            })
+        };
         let f = match (m.method.to_string().as_str(), &args[..]) {
             ("rotate", [ax, angle]) => {
-                let ax = axis(ax)?;
-                let angle = self.env.scalar(angle)?;
+                let ax = axis_of(ax)?;
+                let angle = self.env.scalar_as(angle, "the angle")?;
                 self.env
                     .model
                     .rotate(&mut self.env.cx, &name.to_string(), parent, ax, angle)
             }
             ("rotate_cs", [ax, c, s]) => {
-                let ax = axis(ax)?;
-                let c = self.env.scalar(c)?;
-                let s = self.env.scalar(s)?;
+                let ax = axis_of(ax)?;
+                let c = self.env.scalar_as(c, "the cosine")?;
+                let s = self.env.scalar_as(s, "the sine")?;
                 self.env
                     .model
                     .rotate_cs(&mut self.env.cx, &name.to_string(), parent, ax, c, s)
             }
-            _ => {
+            ("rotate", _) | ("rotate_cs", _) => {
                 return Err(err(
                     &m.method,
-                    "expected `rotate(axis, angle)` or `rotate_cs(axis, cosine, sine)`",
+                    format!(
+                        "`{}` takes {}, found {}",
+                        m.method,
+                        if m.method == "rotate" {
+                            "2 arguments, `(axis, angle)`"
+                        } else {
+                            "3 arguments, `(axis, cosine, sine)`"
+                        },
+                        args.len()
+                    ),
+                ));
+            }
+            (other, _) => {
+                return Err(err(
+                    &m.method,
+                    format!(
+                        "unknown rotation `{other}`: expected `rotate(axis, angle)` or \
+                         `rotate_cs(axis, cosine, sine)`"
+                    ),
                 ));
             }
         }
@@ -318,11 +585,14 @@ impl Lowered {
 
     /// `Base + vector` (or `Base - vector`, or `Base`): the base point and the vector.
     fn position(&mut self, expr: &Expr) -> syn::Result<(kane_core::mechanics::Point, Vector)> {
+        if let Some(e) = caret(expr) {
+            return Err(e);
+        }
         match expr {
             Expr::Paren(p) => self.position(&p.expr),
             Expr::Binary(b) if matches!(b.op, syn::BinOp::Add(_) | syn::BinOp::Sub(_)) => {
                 let (p, v) = self.position(&b.left)?;
-                let w = self.env.vector(&b.right)?;
+                let w = self.env.vector_as(&b.right, "a position")?;
                 let cx = &mut self.env.cx;
                 let v = match b.op {
                     syn::BinOp::Add(_) => v.add(cx, &w),
@@ -330,14 +600,12 @@ impl Lowered {
                 };
                 Ok((p, v))
             }
-            _ => match self.env.point(expr) {
-                Ok(p) => Ok((p, Vector::zero())),
-                Err(_) => Err(err(
-                    expr,
-                    "a point is written `Base + vector`, starting from a declared point \
-                     (the origin is `O`)",
-                )),
-            },
+            Expr::Path(_) => self.env.point(expr).map(|p| (p, Vector::zero())),
+            _ => Err(err(
+                expr,
+                "a point is written `Base + vector`, starting from a declared point \
+                 (the origin is `O`), e.g. `O + x*N.x`",
+            )),
         }
     }
 
@@ -356,52 +624,94 @@ impl Lowered {
         self.env.bind(name, Binding::Point(p), "point")
     }
 
-    fn assign(&mut self, target: Target, span: proc_macro2::Span, expr: &Expr) -> syn::Result<()> {
+    /// The error for `f(X) = ...` where `X` is declared, but as the wrong kind.
+    fn wrong_target(&self, arg: &Ident, want: &str, hint: &str) -> Option<syn::Error> {
+        let what = self.env.kind(&arg.to_string())?;
+        if what == want {
+            return None;
+        }
+        Some(err(
+            arg,
+            format!("`{arg}` is a {what}, not a {want}: {hint}"),
+        ))
+    }
+
+    fn assign(&mut self, target: Target, span: Span, expr: &Expr) -> syn::Result<()> {
         let at = |e: kane_core::Error| syn::Error::new(span, e.to_string());
         match target {
             Target::AngVel(f) => {
+                if let Some(e) = self.wrong_target(
+                    &f,
+                    "frame",
+                    &format!("`ang_vel(..)` declares a frame's angular velocity; a point's velocity is `vel({f}) = ...`"),
+                ) {
+                    return Err(e);
+                }
                 let fe: Expr = syn::parse_quote!(#f);
                 let frame = self.env.frame(&fe)?;
-                let w = self.env.vector(expr)?;
+                let w = self.env.vector_as(expr, "an angular velocity")?;
                 self.env.model.angular_velocity_is(frame, w).map_err(at)
             }
             Target::Vel(p) => {
+                if let Some(e) = self.wrong_target(
+                    &p,
+                    "point",
+                    &format!("`vel(..)` declares a point's velocity; a frame's angular velocity is `ang_vel({p}) = ...`"),
+                ) {
+                    return Err(e);
+                }
                 let pe: Expr = syn::parse_quote!(#p);
                 let point = self.env.point(&pe)?;
-                let v = self.env.vector(expr)?;
+                let v = self.env.vector_as(expr, "a velocity")?;
                 self.env.model.velocity_is(point, v).map_err(at)
             }
             Target::Rate(q) => {
+                if let Some(e) = self.wrong_target(
+                    &q,
+                    "coordinate",
+                    "`rate(q) = ...` gives the rate of a coordinate (declared in `coordinates { .. }`)",
+                ) {
+                    return Err(e);
+                }
                 let qe: Expr = syn::parse_quote!(#q);
                 let s = self.env.symbol(&qe)?;
-                let r = self.env.scalar(expr)?;
+                let r = self.env.scalar_as(expr, "a rate")?;
                 self.env.model.rate(s, r).map_err(at)
             }
             Target::Force(p) => {
+                if let Some(e) = self.wrong_target(
+                    &p,
+                    "point",
+                    &format!("a force acts at a point, `force(P) = ...`; a couple on a frame is `torque({p}) = ...`"),
+                ) {
+                    return Err(e);
+                }
                 let pe: Expr = syn::parse_quote!(#p);
                 let point = self.env.point(&pe)?;
-                let f = self.env.vector(expr)?;
+                let f = self.env.vector_as(expr, "a force")?;
                 self.env.model.force(point, f).map_err(at)
             }
             Target::Torque(f) => {
+                if let Some(e) = self.wrong_target(
+                    &f,
+                    "frame",
+                    &format!("a torque acts on a frame (the frame of a body), `torque(A) = ...`; a load at a point is `force({f}) = ...`"),
+                ) {
+                    return Err(e);
+                }
                 let fe: Expr = syn::parse_quote!(#f);
                 let frame = self.env.frame(&fe)?;
-                let t = self.env.vector(expr)?;
+                let t = self.env.vector_as(expr, "a torque")?;
                 self.env.model.torque(frame, t).map_err(at)
             }
         }
     }
 
-    fn body(
-        &mut self,
-        name: &Ident,
-        fields: &[(Ident, Expr)],
-        span: proc_macro2::Span,
-    ) -> syn::Result<()> {
-        let f = Fields::new(fields, &["frame", "center", "mass", "inertia"], span)?;
+    fn body(&mut self, name: &Ident, fields: &[(Ident, Expr)]) -> syn::Result<()> {
+        let f = Fields::new(fields, BODY_FIELDS, name, "body")?;
         let frame = self.env.frame(f.get("frame")?)?;
         let center = self.env.point(f.get("center")?)?;
-        let mass = self.env.scalar(f.get("mass")?)?;
+        let mass = self.env.scalar_as(f.get("mass")?, "the mass")?;
         let ie = f.get("inertia")?;
         let bad = || {
             err(
@@ -410,6 +720,9 @@ impl Lowered {
                  `inertia(F, Ixx, Iyy, Izz, Ixy, Iyz, Izx)` about the mass centre, in frame F",
             )
         };
+        if let Some(e) = caret(ie) {
+            return Err(e);
+        }
         let Expr::Call(call) = ie else {
             return Err(bad());
         };
@@ -418,25 +731,27 @@ impl Lowered {
             Expr::Path(p) => p.path.get_ident().map(Ident::to_string),
             _ => None,
         };
+        let moment = "a moment of inertia";
         let inertia = match (fname.as_deref(), &args[..]) {
             (Some("principal"), [fr, a, b, c]) => {
                 let fr = self.env.frame(fr)?;
                 let (a, b, c) = (
-                    self.env.scalar(a)?,
-                    self.env.scalar(b)?,
-                    self.env.scalar(c)?,
+                    self.env.scalar_as(a, moment)?,
+                    self.env.scalar_as(b, moment)?,
+                    self.env.scalar_as(c, moment)?,
                 );
                 Inertia::principal(&self.env.cx, fr, a, b, c)
             }
             (Some("inertia"), [fr, xx, yy, zz, xy, yz, zx]) => {
                 let fr = self.env.frame(fr)?;
-                let mut v = Vec::new();
-                for e in [xx, yy, zz, xy, yz, zx] {
-                    v.push(self.env.scalar(e)?);
+                let mut v: [Id; 6] = [self.env.cx.zero(); 6];
+                for (slot, e) in v.iter_mut().zip([xx, yy, zz, xy, yz, zx]) {
+                    *slot = self.env.scalar_as(e, moment)?;
                 }
+                let [ixx, iyy, izz, ixy, iyz, izx] = v;
                 Inertia {
                     frame: fr,
-                    matrix: [[v[0], v[3], v[5]], [v[3], v[1], v[4]], [v[5], v[4], v[2]]],
+                    matrix: [[ixx, ixy, izx], [ixy, iyy, iyz], [izx, iyz, izz]],
                 }
             }
             _ => return Err(bad()),
@@ -447,82 +762,299 @@ impl Lowered {
             .map_err(|e| core(name, e))
     }
 
+    /// The rate symbols `q'` that exist (written with `der(q)`); none are created here.
+    fn existing_rates(&self) -> Vec<Symbol> {
+        let cx = &self.env.cx;
+        self.env
+            .model
+            .coordinates()
+            .iter()
+            .filter_map(|&q| cx.lookup(&format!("{}'", cx.name(q))).ok())
+            .collect()
+    }
+
     fn constraint(&mut self, c: ConstraintDecl) -> syn::Result<()> {
-        let l = self.env.eval(&c.lhs)?;
-        let r = self.env.eval(&c.rhs)?;
-        let (Value::Scalar(l), Value::Scalar(r)) = (l, r) else {
-            return Err(err(
-                &c.lhs,
-                "a constraint equates scalars: dot a vector with a unit vector, e.g. \
-                 `dot(vel(P), l.z) == 0`",
-            ));
-        };
-        let g = self.env.cx.sub(l, r);
+        self.sites.constraints.push(ConstraintSite {
+            label: c.label.clone(),
+            span: c.label_span,
+        });
+        let mut sides = [self.env.cx.zero(); 2];
+        for (slot, side) in sides.iter_mut().zip([&c.lhs, &c.rhs]) {
+            *slot = match self.env.eval(side)? {
+                Value::Scalar(x) => x,
+                Value::Vector(_) => {
+                    return Err(err(
+                        side,
+                        format!(
+                            "a constraint equates scalars, but `{}` is a vector: take a \
+                             component, e.g. `dot(vel(P), {}.z) == 0`",
+                            text(side),
+                            self.env.newtonian
+                        ),
+                    ));
+                }
+            };
+        }
+        let g = self.env.cx.sub(sides[0], sides[1]);
+        let label = &c.label;
+        let speeds = self.env.model.speeds().to_vec();
+        let rates = self.existing_rates();
+        let cx = &mut self.env.cx;
+        if c.holonomic {
+            let mut moving: Vec<Symbol> = speeds.clone();
+            moving.extend(&rates);
+            let used: Vec<Symbol> = moving
+                .iter()
+                .copied()
+                .filter(|&s| cx.depends_on(g, &[s]))
+                .collect();
+            if !used.is_empty() {
+                return Err(syn::Error::new(
+                    c.label_span,
+                    format!(
+                        "holonomic constraint `{label}` involves {}: a configuration constraint \
+                         relates only coordinates, parameters and time; declare a relation \
+                         among speeds with `constraint` instead of `holonomic`",
+                        names(cx, &used)
+                    ),
+                ));
+            }
+        } else {
+            let mut vars = speeds;
+            vars.extend(&rates);
+            match cx.linear_coefficients(g, &vars) {
+                Ok((coeffs, _)) => {
+                    if coeffs.iter().all(|&k| cx.is_zero(k)) {
+                        return Err(syn::Error::new(
+                            c.label_span,
+                            format!(
+                                "constraint `{label}` involves no speed and no rate `der(q)`: \
+                                 a relation among coordinates is declared `holonomic \
+                                 \"{label}\": ...`"
+                            ),
+                        ));
+                    }
+                }
+                Err(kane_core::Error::NotLinear { term, .. }) => {
+                    return Err(syn::Error::new(
+                        c.label_span,
+                        format!(
+                            "constraint `{label}` is not linear in the speeds: its term `{term}` \
+                             is not a speed (or rate `der(q)`) times a factor free of the speeds; \
+                             a velocity constraint is `a1*u1 + a2*u2 + ... + b == 0`, with the \
+                             a's and b in the coordinates, parameters and time"
+                        ),
+                    ));
+                }
+                Err(e) => return Err(syn::Error::new(c.label_span, e.to_string())),
+            }
+        }
         let m = &mut self.env.model;
         let res = if c.holonomic {
-            m.configuration_constraint(&c.label, g)
+            m.configuration_constraint(label, g)
         } else {
-            m.velocity_constraint(&c.label, g)
+            m.velocity_constraint(label, g)
         };
         res.map_err(|e| syn::Error::new(c.label_span, e.to_string()))
     }
 
-    fn set_independent(&mut self, ind: &[Ident], span: proc_macro2::Span) -> syn::Result<()> {
+    /// The independent speeds, with the count checked against the constraints.
+    fn set_independent(
+        &mut self,
+        independent: Option<&(Vec<Ident>, Span)>,
+        constraints: usize,
+    ) -> syn::Result<()> {
+        let speeds = self.env.model.speeds().to_vec();
+        let Some((ind, span)) = independent else {
+            if constraints == 0 {
+                return Ok(());
+            }
+            let site = self
+                .sites
+                .constraints
+                .first()
+                .map_or(self.name.span(), |c| c.span);
+            let free = speeds.len().saturating_sub(constraints);
+            let msg = if constraints >= speeds.len() {
+                format!(
+                    "{} on {}: each constraint makes one speed dependent, so at least one \
+                     speed must stay independent; remove a constraint or add a speed",
+                    plural(constraints, "constraint", "constraints"),
+                    plural(speeds.len(), "speed", "speeds")
+                )
+            } else {
+                let cx = &self.env.cx;
+                let example: Vec<&str> =
+                    speeds[constraints..].iter().map(|s| cx.name(*s)).collect();
+                format!(
+                    "{} {} {constraints} of the {} speeds dependent: say which {free} {} \
+                     independent, e.g. `independent {{ {} }}` (the others are solved from the \
+                     constraints)",
+                    plural(constraints, "constraint", "constraints"),
+                    if constraints == 1 { "makes" } else { "make" },
+                    speeds.len(),
+                    if free == 1 { "stays" } else { "stay" },
+                    example.join(", ")
+                )
+            };
+            return Err(syn::Error::new(site, msg));
+        };
+        self.sites.independent = Some(*span);
         let mut syms = Vec::new();
         for i in ind {
             let e: Expr = syn::parse_quote!(#i);
             let s = self.env.symbol(&e)?;
-            if !self.env.model.speeds().contains(&s) {
-                return Err(err(i, format!("`{i}` is not a speed")));
+            if !speeds.contains(&s) {
+                let what = self.env.kind(&i.to_string()).unwrap_or("symbol");
+                return Err(err(
+                    i,
+                    format!("`{i}` is a {what}, not a speed: `independent` lists speeds"),
+                ));
+            }
+            if syms.contains(&s) {
+                return Err(err(i, format!("`{i}` is listed twice in `independent`")));
             }
             syms.push(s);
         }
-        let dependent: Vec<Symbol> = self
-            .env
-            .model
-            .speeds()
+        let dependent: Vec<Symbol> = speeds
             .iter()
             .copied()
             .filter(|s| !syms.contains(s))
             .collect();
+        if dependent.len() != constraints {
+            let cx = &self.env.cx;
+            let fix = match speeds.len().checked_sub(constraints) {
+                Some(0) | None => format!(
+                    "with {} at least one must stay independent: remove a constraint",
+                    plural(speeds.len(), "speed", "speeds")
+                ),
+                Some(w) => format!(
+                    "with {} list {} here{}",
+                    plural(speeds.len(), "speed", "speeds"),
+                    plural(w, "independent speed", "independent speeds"),
+                    if dependent.len() > constraints {
+                        ", or add a constraint"
+                    } else {
+                        ""
+                    }
+                ),
+            };
+            let dep = if dependent.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", names(cx, &dependent))
+            };
+            return Err(syn::Error::new(
+                *span,
+                format!(
+                    "{} but {}{dep}: each constraint determines one dependent speed, so {fix}",
+                    plural(constraints, "constraint", "constraints"),
+                    plural(dependent.len(), "dependent speed", "dependent speeds"),
+                ),
+            ));
+        }
         self.env
             .model
             .dependent(&self.env.cx, &dependent)
-            .map_err(|e| syn::Error::new(span, e.to_string()))
+            .map_err(|e| syn::Error::new(*span, e.to_string()))
     }
 }
+
+/// An error that indicates a bug in the macro.
+pub fn internal(span: impl Spanned, what: &str) -> syn::Error {
+    syn::Error::new(
+        span.span(),
+        format!("internal error in kane::model! (a bug, please report it): {what}"),
+    )
+}
+
+/// ` (did you mean `x`?)` for the closest of `options`, if close enough.
+pub fn suggest(name: &str, options: &[&str]) -> String {
+    let limit = close(name);
+    options
+        .iter()
+        .map(|o| (distance(name, o), *o))
+        .filter(|&(d, o)| d <= limit && o != name)
+        .min()
+        .map_or_else(String::new, |(_, o)| format!(" (did you mean `{o}`?)"))
+}
+
+/// The fields of a body, with an example of each.
+const BODY_FIELDS: &[(&str, &str)] = &[
+    ("frame", "frame: A"),
+    ("center", "center: G"),
+    ("mass", "mass: m"),
+    ("inertia", "inertia: principal(A, I1, I2, I3)"),
+];
+
+/// The fields of a particle.
+const PARTICLE_FIELDS: &[(&str, &str)] = &[("point", "point: P"), ("mass", "mass: m")];
 
 /// `field: value` pairs with a fixed set of names.
 struct Fields<'a> {
     map: Vec<(&'a Ident, &'a Expr)>,
-    span: proc_macro2::Span,
+    allowed: &'static [(&'static str, &'static str)],
+    owner: &'a Ident,
+    kind: &'static str,
 }
 
 impl<'a> Fields<'a> {
     fn new(
         fields: &'a [(Ident, Expr)],
-        allowed: &[&str],
-        span: proc_macro2::Span,
+        allowed: &'static [(&'static str, &'static str)],
+        owner: &'a Ident,
+        kind: &'static str,
     ) -> syn::Result<Self> {
-        for (name, _) in fields {
-            if !allowed.iter().any(|a| name == a) {
-                return Err(err(
+        let all: Vec<&str> = allowed.iter().map(|a| a.0).collect();
+        let mut errors = Errors::default();
+        for (k, (name, _)) in fields.iter().enumerate() {
+            if !all.iter().any(|a| name == a) {
+                errors.push(err(
                     name,
-                    format!("unknown field `{name}`: expected {}", allowed.join(", ")),
+                    format!(
+                        "unknown field `{name}`{} of a {kind}: a {kind} has {}",
+                        suggest(&name.to_string(), &all),
+                        all.iter()
+                            .map(|a| format!("`{a}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
                 ));
+            } else if fields[..k].iter().any(|(n, _)| n == name) {
+                errors.push(err(name, format!("field `{name}` is given twice")));
             }
+        }
+        if let Some(e) = errors.0 {
+            return Err(e);
         }
         Ok(Fields {
             map: fields.iter().map(|(n, e)| (n, e)).collect(),
-            span,
+            allowed,
+            owner,
+            kind,
         })
     }
 
     fn get(&self, name: &str) -> syn::Result<&'a Expr> {
-        self.map
+        if let Some((_, e)) = self.map.iter().find(|(n, _)| *n == name) {
+            return Ok(e);
+        }
+        let example = self
+            .allowed
             .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, e)| *e)
-            .ok_or_else(|| syn::Error::new(self.span, format!("missing field `{name}: ...`")))
+            .find(|a| a.0 == name)
+            .map_or(name, |a| a.1);
+        let what = match name {
+            "inertia" => " (the central inertia, in a frame of the body)",
+            "center" => " (the mass centre)",
+            _ => "",
+        };
+        Err(err(
+            self.owner,
+            format!(
+                "{} `{}` has no `{name}`{what}: add `{example}` to its fields",
+                self.kind, self.owner
+            ),
+        ))
     }
 }

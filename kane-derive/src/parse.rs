@@ -1,6 +1,7 @@
 //! Parsing the model grammar (see the crate documentation) into [`ast`](crate::ast).
 
 use crate::ast::{ConstraintDecl, Item, ModelDecl, Named, SmallGroup, Target};
+use quote::ToTokens;
 use syn::parse::{Parse, ParseStream};
 use syn::punctuated::Punctuated;
 use syn::spanned::Spanned;
@@ -114,9 +115,9 @@ fn ident_list(input: ParseStream) -> syn::Result<Vec<Ident>> {
     Ok(list.into_iter().collect())
 }
 
-fn fields(input: ParseStream) -> syn::Result<(Vec<(Ident, Expr)>, proc_macro2::Span)> {
+fn fields(input: ParseStream) -> syn::Result<Vec<(Ident, Expr)>> {
     let inner;
-    let brace = braced!(inner in input);
+    braced!(inner in input);
     let mut out = Vec::new();
     while !inner.is_empty() {
         let name: Ident = inner.parse()?;
@@ -128,16 +129,32 @@ fn fields(input: ParseStream) -> syn::Result<(Vec<(Ident, Expr)>, proc_macro2::S
         }
         inner.parse::<Token![,]>()?;
     }
-    Ok((out, brace.span.join()))
+    Ok(out)
 }
 
-fn semi(input: ParseStream, what: &str) -> syn::Result<()> {
+/// The `;` that ends a statement; when it is missing, the error points at the end of
+/// the statement (`last`, its last part) and says what came instead.
+fn semi(input: ParseStream, what: &str, last: &dyn ToTokens) -> syn::Result<()> {
     if input.peek(Token![;]) {
         input.parse::<Token![;]>()?;
-        Ok(())
-    } else {
-        Err(input.error(format!("expected `;` after {what}")))
+        return Ok(());
     }
+    let span = match last.to_token_stream().into_iter().last() {
+        Some(proc_macro2::TokenTree::Group(g)) => g.span_close(),
+        Some(t) => t.span(),
+        None => input.span(),
+    };
+    let found = match input.cursor().token_tree() {
+        Some((t, _)) => format!(
+            ", found `{}`",
+            t.to_string().chars().take(40).collect::<String>()
+        ),
+        None => String::new(),
+    };
+    Err(syn::Error::new(
+        span,
+        format!("expected `;` after {what}{found}: end each statement with `;`"),
+    ))
 }
 
 /// `f(name) = expr;` with `f` one of the assignment forms.
@@ -168,7 +185,7 @@ fn assignment(input: ParseStream) -> syn::Result<Item> {
     };
     input.parse::<Token![=]>()?;
     let expr: Expr = input.parse()?;
-    semi(input, "the assignment")?;
+    semi(input, "the assignment", &expr)?;
     Ok(Item::Assign { target, span, expr })
 }
 
@@ -179,7 +196,7 @@ impl Parse for Item {
         let look = input.lookahead1();
         if !docs_here.is_empty() && !input.peek(kw::speed) {
             return Err(syn::Error::new(
-                attrs[0].span(),
+                attrs.first().map_or_else(|| input.span(), Spanned::span),
                 "doc comments go on the model, on `speed`, or on names inside \
                  `parameters`, `coordinates` and `speeds`",
             ));
@@ -196,19 +213,22 @@ impl Parse for Item {
             input.parse::<kw::speed>()?;
             let mut named: Named = input.parse()?;
             named.docs.splice(0..0, docs_here);
-            semi(input, "`speed V`")?;
+            match &named.unit {
+                Some(u) => semi(input, "`speed V`", u)?,
+                None => semi(input, "`speed V`", &named.name)?,
+            }
             return Ok(Item::Speed(named));
         }
         if look.peek(kw::time) {
             input.parse::<kw::time>()?;
             let t: Ident = input.parse()?;
-            semi(input, "`time t`")?;
+            semi(input, "`time t`", &t)?;
             return Ok(Item::Time(t));
         }
         if look.peek(kw::newtonian) {
             input.parse::<kw::newtonian>()?;
             let n: Ident = input.parse()?;
-            semi(input, "`newtonian N`")?;
+            semi(input, "`newtonian N`", &n)?;
             return Ok(Item::Newtonian(n));
         }
         if look.peek(kw::coordinates) {
@@ -220,7 +240,7 @@ impl Parse for Item {
             let name: Ident = input.parse()?;
             input.parse::<Token![=]>()?;
             let expr: Expr = input.parse()?;
-            semi(input, "the frame")?;
+            semi(input, "the frame", &expr)?;
             return Ok(Item::Frame { name, expr });
         }
         if look.peek(kw::point) {
@@ -234,7 +254,7 @@ impl Parse for Item {
             };
             input.parse::<Token![=]>()?;
             let expr: Expr = input.parse()?;
-            semi(input, "the point")?;
+            semi(input, "the point", &expr)?;
             return Ok(Item::Point { name, on, expr });
         }
         if look.peek(Token![let]) {
@@ -242,20 +262,20 @@ impl Parse for Item {
             let name: Ident = input.parse()?;
             input.parse::<Token![=]>()?;
             let expr: Expr = input.parse()?;
-            semi(input, "the `let`")?;
+            semi(input, "the `let`", &expr)?;
             return Ok(Item::Let { name, expr });
         }
         if look.peek(kw::body) {
             input.parse::<kw::body>()?;
             let name: Ident = input.parse()?;
-            let (fields, span) = fields(input)?;
-            return Ok(Item::Body { name, fields, span });
+            let fields = fields(input)?;
+            return Ok(Item::Body { name, fields });
         }
         if look.peek(kw::particle) {
             input.parse::<kw::particle>()?;
             let name: Ident = input.parse()?;
-            let (fields, span) = fields(input)?;
-            return Ok(Item::Particle { name, fields, span });
+            let fields = fields(input)?;
+            return Ok(Item::Particle { name, fields });
         }
         if look.peek(kw::constraint) || look.peek(kw::holonomic) {
             let holonomic = input.peek(kw::holonomic);
@@ -285,7 +305,7 @@ impl Parse for Item {
                     "a constraint is an equation: write `lhs == rhs`",
                 ));
             };
-            semi(input, "the constraint")?;
+            semi(input, "the constraint", &right)?;
             return Ok(Item::Constraint(ConstraintDecl {
                 holonomic,
                 label,
@@ -352,9 +372,34 @@ impl Parse for Item {
         if input.peek(Ident) && input.peek2(syn::token::Paren) {
             return assignment(input);
         }
+        let hint = match input.cursor().ident() {
+            Some((i, _)) => {
+                let words = [
+                    "parameters",
+                    "speed",
+                    "time",
+                    "newtonian",
+                    "coordinates",
+                    "speeds",
+                    "frame",
+                    "point",
+                    "let",
+                    "body",
+                    "particle",
+                    "constraint",
+                    "holonomic",
+                    "independent",
+                    "small",
+                    "operating",
+                    "emit",
+                ];
+                crate::lower::suggest(&i.to_string(), &words)
+            }
+            None => String::new(),
+        };
         Err(syn::Error::new(
             input.span(),
-            format!("expected a statement: {STATEMENTS}"),
+            format!("expected a statement{hint}: {STATEMENTS}"),
         ))
     }
 }

@@ -3,9 +3,15 @@
 
 use kane_core::mechanics::{Axis, Frame, Model, Point, Vector};
 use kane_core::{Context, Id, Symbol};
-use std::collections::BTreeMap;
+use proc_macro2::Span;
+use quote::ToTokens;
+use std::collections::{BTreeMap, BTreeSet};
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, Lit, UnOp};
+
+/// The message of an error that only repeats an earlier one: a name whose own
+/// declaration failed (and was reported) is used again. Such errors are dropped.
+pub const POISONED: &str = "\u{0}kane: use of a name whose declaration failed";
 
 /// A value of an expression.
 #[derive(Clone)]
@@ -31,17 +37,100 @@ pub enum Binding {
 
 /// Names in scope, and the context and model they live in.
 pub struct Env {
+    /// The symbolic context.
     pub cx: Context,
+    /// The model being declared.
     pub model: Model,
+    /// Every declared name: what it stands for and its kind (`"frame"`, ...).
     pub names: BTreeMap<String, (Binding, &'static str)>,
+    /// Where each name was declared.
+    pub spans: BTreeMap<String, Span>,
+    /// Names whose declaration failed (already reported): their uses are not errors
+    /// of their own.
+    pub poisoned: BTreeSet<String>,
+    /// The Newtonian frame's name, for examples in messages.
+    pub newtonian: String,
 }
 
-fn err<T>(span: impl Spanned, msg: impl Into<String>) -> syn::Result<T> {
-    Err(syn::Error::new(span.span(), msg.into()))
+/// The tokens of an expression as text, for messages (`m * g`).
+pub fn text(e: &impl ToTokens) -> String {
+    e.to_token_stream().to_string()
 }
 
-fn core(span: impl Spanned, e: kane_core::Error) -> syn::Error {
-    syn::Error::new(span.span(), e.to_string())
+/// The largest edit distance at which a name counts as a typo of `name`: none for
+/// one letter (every one-letter name is one edit from every other), 1 up to five
+/// letters, 2 beyond.
+pub fn close(name: &str) -> usize {
+    match name.chars().count() {
+        0 | 1 => 0,
+        2..=5 => 1,
+        _ => 2,
+    }
+}
+
+/// Edit distance of two short names (for "did you mean").
+pub fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = i;
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let next = (prev + usize::from(ca != cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
+            prev = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
+/// The first `^` in an expression, as an error suggesting `pow(base, exponent)`.
+pub fn caret(e: &Expr) -> Option<syn::Error> {
+    /// The operand next to the operator: the rightmost atom of the left side, the
+    /// leftmost of the right side (`m*l ^ 2/12` means `pow(l, 2)`).
+    fn edge(e: &Expr, right: bool) -> &Expr {
+        match e {
+            Expr::Binary(b) => edge(if right { &b.right } else { &b.left }, right),
+            Expr::Unary(u) if !right => edge(&u.expr, right),
+            _ => e,
+        }
+    }
+    match e {
+        Expr::Binary(b) => {
+            if let BinOp::BitXor(_) = b.op {
+                let base = text(edge(&b.left, true));
+                let exp = text(edge(&b.right, false));
+                return Some(syn::Error::new(
+                    b.op.span(),
+                    format!(
+                        "`^` is not a power (in Rust it is exclusive or, and binds looser \
+                         than `*` and `+`): write `pow({base}, {exp})`"
+                    ),
+                ));
+            }
+            caret(&b.left).or_else(|| caret(&b.right))
+        }
+        Expr::Unary(u) => caret(&u.expr),
+        Expr::Paren(p) => caret(&p.expr),
+        Expr::Group(g) => caret(&g.expr),
+        Expr::Call(c) => c.args.iter().find_map(caret),
+        Expr::MethodCall(m) => caret(&m.receiver).or_else(|| m.args.iter().find_map(caret)),
+        _ => None,
+    }
+}
+
+/// The error for a `pow` exponent that is not an integer literal.
+const EXPONENT: &str = "the exponent of `pow` must be an integer literal, e.g. `pow(x, 2)` (a square root is `sqrt(x)`)";
+
+/// An error spanned on all of `tokens` (first to last token).
+fn err<T>(tokens: impl ToTokens, msg: impl Into<String>) -> syn::Result<T> {
+    Err(syn::Error::new_spanned(tokens, msg.into()))
+}
+
+fn core(tokens: impl ToTokens, e: kane_core::Error) -> syn::Error {
+    syn::Error::new_spanned(tokens, e.to_string())
 }
 
 /// The axis named by `x`, `y`, `z` (or `1`, `2`, `3`).
@@ -64,28 +153,121 @@ pub fn axis(e: &Expr) -> syn::Result<Axis> {
 impl Env {
     /// Bind a new name; an error if it is taken.
     pub fn bind(&mut self, name: &syn::Ident, b: Binding, what: &'static str) -> syn::Result<()> {
+        self.check_free(name)?;
         let key = name.to_string();
-        if let Some((_, was)) = self.names.get(&key) {
-            return err(
-                name,
-                format!("`{key}` is already declared (as a {was}); choose another name"),
-            );
-        }
+        self.spans.insert(key.clone(), name.span());
         self.names.insert(key, (b, what));
         Ok(())
     }
 
-    /// The binding of a name.
-    pub fn lookup(&self, name: &syn::Ident) -> syn::Result<&Binding> {
-        match self.names.get(&name.to_string()) {
-            Some((b, _)) => Ok(b),
-            None => err(
+    /// An error if the name is taken.
+    pub fn check_free(&self, name: &syn::Ident) -> syn::Result<()> {
+        let key = name.to_string();
+        if let Some((_, was)) = self.names.get(&key) {
+            let builtin = match key.as_str() {
+                "O" => " (the origin, fixed in the Newtonian frame)",
+                k if k == self.newtonian => " (the Newtonian frame)",
+                _ => "",
+            };
+            return err(
                 name,
                 format!(
-                    "`{name}` is not declared: declare it in `parameters`, `coordinates` or \
-                     `speeds`, or as a `frame`, `point` or `let`"
+                    "`{key}` is already declared as a {was}{builtin}: frames, points, \
+                     symbols and `let` quantities share one namespace; choose another name"
                 ),
-            ),
+            );
+        }
+        Ok(())
+    }
+
+    /// Mark a name whose declaration failed: its later uses are not reported again.
+    /// A name that is bound (e.g. a parameter `m`, when `frame m = ..` failed as a
+    /// duplicate) keeps its binding; only its uses as another kind are not reported.
+    pub fn poison(&mut self, name: &syn::Ident) {
+        self.poisoned.insert(name.to_string());
+    }
+
+    /// The kind of a declared name (`"frame"`, `"parameter"`, ...).
+    pub fn kind(&self, name: &str) -> Option<&'static str> {
+        self.names.get(name).map(|(_, w)| *w)
+    }
+
+    /// A declared name close to `name`, for "did you mean".
+    fn similar(&self, name: &str, want: Option<&str>) -> Option<&str> {
+        let limit = close(name);
+        let candidates = self.names.iter().filter(|(_, (b, _))| {
+            matches!(
+                (want, b),
+                (None, _)
+                    | (Some("frame"), Binding::Frame(_))
+                    | (Some("point"), Binding::Point(_))
+                    | (Some("symbol"), Binding::Symbol(_))
+            )
+        });
+        let mut best: Option<(usize, &str)> = None;
+        for (n, _) in candidates {
+            if n == name {
+                continue;
+            }
+            // One-letter names: only a change of case (`n` for `N`) counts.
+            let d = if n.eq_ignore_ascii_case(name) {
+                0
+            } else {
+                distance(name, n)
+            };
+            if d <= limit && best.is_none_or(|b| (d, n.as_str()) < b) {
+                best = Some((d, n.as_str()));
+            }
+        }
+        best.map(|b| b.1)
+    }
+
+    /// The binding of a name.
+    pub fn lookup(&self, name: &syn::Ident) -> syn::Result<&Binding> {
+        let key = name.to_string();
+        match self.names.get(&key) {
+            Some((b, _)) => Ok(b),
+            None if self.poisoned.contains(&key) => err(name, POISONED),
+            None => {
+                let hint = match self.similar(&key, None) {
+                    Some(n) => format!(" (did you mean `{n}`?)"),
+                    None => String::new(),
+                };
+                err(
+                    name,
+                    format!(
+                        "`{key}` is not declared{hint}: declare it in `parameters`, \
+                         `coordinates` or `speeds`, or as a `frame`, `point` or `let` \
+                         before this statement"
+                    ),
+                )
+            }
+        }
+    }
+
+    /// The error for a name that is declared, or not, but is not a `want`.
+    fn not_a(&self, e: &Expr, want: &str, how: &str) -> syn::Error {
+        let Some(i) = Self::ident(e) else {
+            return syn::Error::new(e.span(), format!("expected the name of a {want}{how}"));
+        };
+        let key = i.to_string();
+        if self.poisoned.contains(&key) {
+            return syn::Error::new(i.span(), POISONED);
+        }
+        match self.names.get(&key) {
+            None => {
+                let hint = match self.similar(&key, Some(want)) {
+                    Some(n) => format!(" (did you mean `{n}`?)"),
+                    None => String::new(),
+                };
+                syn::Error::new(
+                    i.span(),
+                    format!("`{key}` is not a declared {want}{hint}{how}"),
+                )
+            }
+            Some((_, was)) => {
+                syn::Error::new(i.span(), format!("`{key}` is a {was}, not a {want}{how}"))
+            }
         }
     }
 
@@ -98,45 +280,91 @@ impl Env {
 
     /// A frame named by `e`.
     pub fn frame(&self, e: &Expr) -> syn::Result<Frame> {
-        match Self::ident(e).map(|i| (i, self.lookup(i))) {
-            Some((_, Ok(Binding::Frame(f)))) => Ok(*f),
-            Some((_, Err(e))) => Err(e),
-            _ => err(e, "expected the name of a frame"),
+        let how = format!(
+            ": the Newtonian frame is `{}`; declare others with `frame F = Parent.rotate(z, angle);` \
+             before they are used",
+            self.newtonian
+        );
+        match Self::ident(e).map(|i| self.names.get(&i.to_string())) {
+            Some(Some((Binding::Frame(f), _))) => Ok(*f),
+            _ => Err(self.not_a(e, "frame", &how)),
         }
     }
 
     /// A point named by `e`.
     pub fn point(&self, e: &Expr) -> syn::Result<Point> {
-        match Self::ident(e).map(|i| (i, self.lookup(i))) {
-            Some((_, Ok(Binding::Point(p)))) => Ok(*p),
-            Some((_, Err(e))) => Err(e),
-            _ => err(e, "expected the name of a point"),
+        match Self::ident(e).map(|i| self.names.get(&i.to_string())) {
+            Some(Some((Binding::Point(p), _))) => Ok(*p),
+            _ => Err(self.not_a(
+                e,
+                "point",
+                ": the origin is `O`; declare others with `point P = O + ...;` before \
+                 they are used",
+            )),
         }
     }
 
     /// A symbol named by `e`.
     pub fn symbol(&self, e: &Expr) -> syn::Result<Symbol> {
-        match Self::ident(e).map(|i| (i, self.lookup(i))) {
-            Some((_, Ok(Binding::Symbol(s)))) => Ok(*s),
-            Some((_, Err(e))) => Err(e),
-            _ => err(e, "expected the name of a coordinate, speed or parameter"),
+        match Self::ident(e).map(|i| self.names.get(&i.to_string())) {
+            Some(Some((Binding::Symbol(s), _))) => Ok(*s),
+            _ => Err(self.not_a(
+                e,
+                "symbol",
+                ": expected a name from `parameters`, `coordinates` or `speeds`",
+            )),
         }
     }
 
     /// Evaluate to a scalar; an error if it is a vector.
     pub fn scalar(&mut self, e: &Expr) -> syn::Result<Id> {
+        self.scalar_as(e, "this")
+    }
+
+    /// Evaluate to a scalar, `what` (e.g. "the mass") naming it in the error.
+    pub fn scalar_as(&mut self, e: &Expr, what: &str) -> syn::Result<Id> {
         match self.eval(e)? {
             Value::Scalar(s) => Ok(s),
-            Value::Vector(_) => err(e, "expected a scalar here, found a vector"),
+            Value::Vector(_) => err(
+                e,
+                format!(
+                    "{what} must be a scalar, but `{}` is a vector: take a component, \
+                     `dot(v, {n}.x)`, or the magnitude, `mag(v)`",
+                    text(e),
+                    n = self.newtonian
+                ),
+            ),
         }
     }
 
     /// Evaluate to a vector; an error if it is a scalar (zero is allowed).
     pub fn vector(&mut self, e: &Expr) -> syn::Result<Vector> {
+        self.vector_as(e, "this")
+    }
+
+    /// Evaluate to a vector (zero is allowed), `what` (e.g. "a force") naming it in
+    /// the error.
+    pub fn vector_as(&mut self, e: &Expr, what: &str) -> syn::Result<Vector> {
         match self.eval(e)? {
             Value::Vector(v) => Ok(v),
             Value::Scalar(s) if self.cx.is_zero(s) => Ok(Vector::zero()),
-            Value::Scalar(_) => err(e, "expected a vector here (e.g. `u1*B.x`), found a scalar"),
+            Value::Scalar(_) => {
+                let t = text(e);
+                let t = if matches!(e, Expr::Binary(_)) {
+                    format!("({t})")
+                } else {
+                    t
+                };
+                err(
+                    e,
+                    format!(
+                        "{what} must be a vector, but `{}` is a scalar: multiply it by a unit \
+                         vector, e.g. `{t} * {n}.y`",
+                        text(e),
+                        n = self.newtonian
+                    ),
+                )
+            }
         }
     }
 
@@ -169,6 +397,7 @@ impl Env {
             }
             Expr::Field(f) => {
                 let frame = self.frame(&f.base)?;
+                let fname = text(&f.base);
                 let ax = match &f.member {
                     syn::Member::Named(n) => axis(&syn::parse_quote!(#n)),
                     syn::Member::Unnamed(i) => {
@@ -177,7 +406,14 @@ impl Env {
                     }
                 }
                 .map_err(|_| {
-                    syn::Error::new(f.member.span(), "a unit vector is `F.x`, `F.y` or `F.z`")
+                    syn::Error::new(
+                        f.member.span(),
+                        format!(
+                            "`{fname}.{}` is not a unit vector: write `{fname}.x`, `{fname}.y` \
+                             or `{fname}.z`",
+                            text(&f.member)
+                        ),
+                    )
                 })?;
                 Ok(Value::Vector(self.model.frames().unit(&self.cx, frame, ax)))
             }
@@ -234,11 +470,10 @@ impl Env {
     }
 
     fn binary(&mut self, b: &syn::ExprBinary) -> syn::Result<Value> {
-        if let BinOp::BitXor(_) = b.op {
-            return err(
-                b.op,
-                "`^` is not a power here (in Rust it binds looser than `+`): write `pow(x, 2)`",
-            );
+        if let BinOp::BitXor(_) = b.op
+            && let Some(e) = caret(&Expr::Binary(b.clone()))
+        {
+            return Err(e);
         }
         let l = self.eval(&b.left)?;
         let r = self.eval(&b.right)?;
@@ -267,15 +502,22 @@ impl Env {
         }
     }
 
-    fn arity(name: &str, at: &syn::Ident, args: &[&Expr], n: usize) -> syn::Result<()> {
-        if args.len() == n {
-            Ok(())
-        } else {
+    /// The arguments of a call, exactly `N` of them.
+    fn args<'e, const N: usize>(
+        name: &str,
+        at: &syn::Ident,
+        args: &[&'e Expr],
+    ) -> syn::Result<[&'e Expr; N]> {
+        <[&Expr; N]>::try_from(args).or_else(|_| {
             err(
                 at,
-                format!("`{name}` takes {n} argument(s), found {}", args.len()),
+                format!(
+                    "`{name}` takes {N} argument{}, found {}",
+                    if N == 1 { "" } else { "s" },
+                    args.len()
+                ),
             )
-        }
+        })
     }
 
     fn call(
@@ -287,8 +529,8 @@ impl Env {
     ) -> syn::Result<Value> {
         match name {
             "sin" | "cos" | "tan" | "sqrt" => {
-                Self::arity(name, at, args, 1)?;
-                let x = self.scalar(args[0])?;
+                let [x] = Self::args(name, at, args)?;
+                let x = self.scalar(x)?;
                 let cx = &mut self.cx;
                 Ok(Value::Scalar(match name {
                     "sin" => cx.sin(x),
@@ -298,9 +540,9 @@ impl Env {
                 }))
             }
             "pow" => {
-                Self::arity(name, at, args, 2)?;
-                let x = self.scalar(args[0])?;
-                let n = match args[1] {
+                let [x, n] = Self::args(name, at, args)?;
+                let x = self.scalar(x)?;
+                let n = match n {
                     Expr::Lit(syn::ExprLit {
                         lit: Lit::Int(i), ..
                     }) => i.base10_parse::<i32>()?,
@@ -312,18 +554,22 @@ impl Env {
                         Expr::Lit(syn::ExprLit {
                             lit: Lit::Int(i), ..
                         }) => -i.base10_parse::<i32>()?,
-                        other => return err(other, "the exponent must be an integer literal"),
+                        other => {
+                            return err(other, EXPONENT);
+                        }
                     },
-                    other => return err(other, "the exponent must be an integer literal"),
+                    other => {
+                        return err(other, EXPONENT);
+                    }
                 };
                 Ok(Value::Scalar(
                     self.cx.pow(x, n).map_err(|e| core(whole, e))?,
                 ))
             }
             "dot" | "cross" => {
-                Self::arity(name, at, args, 2)?;
-                let a = self.vector(args[0])?;
-                let b = self.vector(args[1])?;
+                let [a, b] = Self::args(name, at, args)?;
+                let a = self.vector(a)?;
+                let b = self.vector(b)?;
                 let frames = self.model.frames();
                 if name == "dot" {
                     Ok(Value::Scalar(
@@ -338,16 +584,16 @@ impl Env {
                 }
             }
             "mag" => {
-                Self::arity(name, at, args, 1)?;
-                let a = self.vector(args[0])?;
+                let [a] = Self::args(name, at, args)?;
+                let a = self.vector(a)?;
                 let m = a
                     .magnitude(&mut self.cx, self.model.frames())
                     .map_err(|e| core(whole, e))?;
                 Ok(Value::Scalar(m))
             }
             "vel" => {
-                Self::arity(name, at, args, 1)?;
-                let p = self.point(args[0])?;
+                let [p] = Self::args(name, at, args)?;
+                let p = self.point(p)?;
                 let v = self.model.velocity(&mut self.cx, p).map_err(|e| {
                     syn::Error::new(
                         whole.span(),
@@ -357,8 +603,8 @@ impl Env {
                 Ok(Value::Vector(v))
             }
             "ang_vel" => {
-                Self::arity(name, at, args, 1)?;
-                let f = self.frame(args[0])?;
+                let [f] = Self::args(name, at, args)?;
+                let f = self.frame(f)?;
                 let w = self.model.angular_velocity(&mut self.cx, f).map_err(|e| {
                     syn::Error::new(
                         whole.span(),
@@ -368,20 +614,32 @@ impl Env {
                 Ok(Value::Vector(w))
             }
             "der" => {
-                Self::arity(name, at, args, 1)?;
-                let s = self.symbol(args[0])?;
+                let [s] = Self::args(name, at, args)?;
+                let s = self.symbol(s)?;
                 match self.cx.derivative_symbol(s) {
                     Some(d) => Ok(Value::Scalar(self.cx.sym(d))),
                     None => Ok(Value::Scalar(self.cx.zero())),
                 }
             }
-            _ => err(
-                at,
-                format!(
-                    "unknown function `{name}`: expected sin, cos, tan, sqrt, pow, dot, cross, \
-                     mag, vel, ang_vel or der"
-                ),
-            ),
+            _ => {
+                let known = [
+                    "sin", "cos", "tan", "sqrt", "pow", "dot", "cross", "mag", "vel", "ang_vel",
+                    "der",
+                ];
+                let hint = known
+                    .iter()
+                    .map(|k| (distance(name, k), *k))
+                    .filter(|&(d, _)| d <= close(name).max(1))
+                    .min()
+                    .map_or_else(String::new, |(_, k)| format!(" (did you mean `{k}`?)"));
+                err(
+                    at,
+                    format!(
+                        "unknown function `{name}`{hint}: expected sin, cos, tan, sqrt, pow, \
+                         dot, cross, mag, vel, ang_vel or der"
+                    ),
+                )
+            }
         }
     }
 }
