@@ -131,3 +131,6 @@ fn guarded(
     }
 }
 
+
+#[cfg(test)]
+mod tests;
