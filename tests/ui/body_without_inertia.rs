@@ -1,0 +1,16 @@
+// A rigid body without its inertia.
+kane::model! {
+    model Pendulum {
+        parameters { m, l, g }
+        coordinates { q }
+        speeds { u }
+        rate(q) = u;
+        frame A = N.rotate(z, q);
+        point G = O - l*A.y;
+        body rod { frame: A, center: G, mass: m }
+        force(G) = -m*g*N.y;
+        small { states: 1 [q, u] }
+    }
+}
+
+fn main() {}

@@ -1,0 +1,16 @@
+// A power with an exponent that is not an integer literal.
+kane::model! {
+    model Pendulum {
+        parameters { m, l, g }
+        coordinates { q }
+        speeds { u }
+        rate(q) = u;
+        frame A = N.rotate(z, q);
+        point P = O - pow(l, 0.5)*A.y;
+        particle bob { point: P, mass: m }
+        force(P) = -m*g*N.y;
+        small { states: 1 [q, u] }
+    }
+}
+
+fn main() {}

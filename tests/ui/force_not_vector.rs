@@ -1,0 +1,16 @@
+// A force that is a scalar.
+kane::model! {
+    model Pendulum {
+        parameters { m, l, g }
+        coordinates { q }
+        speeds { u }
+        rate(q) = u;
+        frame A = N.rotate(z, q);
+        point P = O - l*A.y;
+        particle bob { point: P, mass: m }
+        force(P) = m*g;
+        small { states: 1 [q, u] }
+    }
+}
+
+fn main() {}
