@@ -47,6 +47,15 @@
 //! `vel(P)` (the velocity of a point, in all the speeds), `ang_vel(F)`, `der(q)`
 //! (the rate symbol `q'`).
 //!
+//! ## Errors
+//!
+//! Every mistake is a compile error spanned on the offending token, saying what to
+//! write instead; independent mistakes in different statements are reported
+//! together. Errors found while deriving (a constraint system that does not determine
+//! the dependent speeds, an operating point that is not an equilibrium, ...) point
+//! at the statement they are about. `tests/ui/` in the `kane` package holds one
+//! example of each.
+//!
 //! ## Generated items
 //!
 //! For `pub model Wheelset { ... }`:
@@ -57,7 +66,9 @@
 //!   integrated constraint and second-order equation, as text and LaTeX);
 //! - `fn state_matrix(&self, speed) -> Result<SMatrix<f64, S, S>, kane::core::Error>`;
 //! - `fn mass_matrix`, `damping_matrix`, `stiffness_matrix(&self, speed) -> SMatrix`
-//!   (when the speeds are coordinate rates to first order);
+//!   (when the speeds are coordinate rates to first order; without `emit`, they are
+//!   left out for a model that has no second-order form, and `emit { second_order }`
+//!   for such a model is an error that names the coordinate keeping it first-order);
 //! - `fn rhs(&self, speed, t, &SVector) -> Result<SVector, _>`: the nonlinear equations;
 //! - `impl kane::LinearModel for Wheelset`.
 //!
@@ -130,7 +141,6 @@ fn guarded(
         }
     }
 }
-
 
 #[cfg(test)]
 mod tests;
