@@ -395,13 +395,22 @@ def table_row_keys():
     )
 
 
-def machine_description():
+def load_average():
+    try:
+        with open("/proc/loadavg") as f:
+            return " ".join(f.read().split()[:3])
+    except OSError:
+        return "unknown"
+
+
+def machine_description(load_before, seconds):
     import numpy
     import sympy
 
     uname = subprocess.run(["uname", "-a"], capture_output=True, text=True).stdout.strip()
     return [
-        f"date: {time.strftime('%Y-%m-%d %H:%M:%S %Z')}",
+        f"date: {time.strftime('%Y-%m-%d %H:%M:%S %Z')} (run took {seconds:.0f} s)",
+        f"load average (1, 5, 15 min): {load_before} before, {load_average()} after",
         f"uname -a: {uname}",
         f"nproc: {os.cpu_count()}",
         f"python: {platform.python_version()}",
@@ -467,6 +476,8 @@ def main(argv):
     if args.sympy_worker is not None:
         print(json.dumps(sympy_worker(args.sympy_worker, args.max_reps, args.budget_per_size)))
         return 0
+    load_before = load_average()
+    start = time.perf_counter()
     try:
         build_kane()
         rows, skipped = measure(args.sizes, args)
@@ -474,7 +485,7 @@ def main(argv):
         print(f"compare.py: {e}", file=sys.stderr)
         return 1
     write_csv(args.csv, rows, skipped)
-    print("\n".join(machine_description()))
+    print("\n".join(machine_description(load_before, time.perf_counter() - start)))
     print(f"tolerance: {RTOL:g} relative (M, C, K, A agree at every measured n)")
     if skipped:
         measured = ", ".join(str(r["n"]) for r in rows) or "none"
