@@ -9,6 +9,8 @@
 mod ast;
 #[path = "../src/emit.rs"]
 mod emit;
+#[path = "../src/expand.rs"]
+mod expand;
 #[path = "../src/lower.rs"]
 mod lower;
 #[path = "../src/parse.rs"]
@@ -17,16 +19,8 @@ mod parse;
 mod value;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use expand::expand;
 use std::hint::black_box;
-
-fn expand(input: proc_macro2::TokenStream) -> proc_macro2::TokenStream {
-    let run = || -> syn::Result<proc_macro2::TokenStream> {
-        let decl: ast::ModelDecl = syn::parse2(input)?;
-        let lowered = lower::lower(decl)?;
-        emit::emit(lowered)
-    };
-    run().unwrap_or_else(syn::Error::into_compile_error)
-}
 
 /// The token bodies of every `kane::model! { ... }` in a source file.
 fn blocks(path: &str) -> Vec<(String, proc_macro2::TokenStream)> {
