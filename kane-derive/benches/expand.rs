@@ -15,6 +15,8 @@ mod expand;
 mod lower;
 #[path = "../src/parse.rs"]
 mod parse;
+#[path = "../src/rename.rs"]
+mod rename;
 #[path = "../src/value.rs"]
 mod value;
 

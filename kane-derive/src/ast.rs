@@ -5,6 +5,11 @@ use syn::{Expr, Ident, LitStr, Visibility};
 
 /// One `model Name { ... }` block.
 pub struct ModelDecl {
+    /// Declarations of included models, replayed by their `__kane_model_*` macros:
+    /// `@with Name { body }` before the model.
+    pub withs: Vec<(Ident, proc_macro2::TokenStream)>,
+    /// The model's body tokens as written (replayed when another model includes it).
+    pub body: proc_macro2::TokenStream,
     /// Doc comments on the model.
     pub docs: Vec<String>,
     /// Visibility of the generated items.
@@ -65,8 +70,21 @@ pub struct ConstraintDecl {
     pub rhs: Expr,
 }
 
+/// `include path::Model as prefix { shared, names };`
+pub struct IncludeDecl {
+    /// The included model's path (its last segment is its name).
+    pub path: syn::Path,
+    /// The prefix of every name of the sub-model that is not shared; `None` (no
+    /// `as`) shares every name.
+    pub alias: Option<Ident>,
+    /// Names the sub-model shares with this one (parameters, say).
+    pub shared: Vec<Ident>,
+}
+
 /// A statement of the model block.
 pub enum Item {
+    /// `include crate::wheelset::WheelsetOnRails as lead { a, r0, lambda };`.
+    Include(IncludeDecl),
     /// `parameters { a, b: "m", ... }`.
     Parameters(Vec<Named>),
     /// `speed V;`: the operating-point parameter the analysis sweeps.

@@ -1,22 +1,119 @@
 //! The macro as a function on `proc_macro2` tokens: parse, lower, emit, with a panic
 //! guard. Kept apart from `lib.rs` so the expansion benchmark compiles it too.
 
+use crate::ast::Item;
 use crate::{ast, emit, lower};
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote, quote_spanned};
 
 /// The macro as a function on `proc_macro2` tokens (unit-testable).
-pub fn expand(input: proc_macro2::TokenStream) -> proc_macro2::TokenStream {
+pub fn expand(input: TokenStream) -> TokenStream {
     let span = model_name_span(&input);
-    let run = move || -> syn::Result<proc_macro2::TokenStream> {
-        let decl: ast::ModelDecl = syn::parse2(input)?;
+    let run = move || -> syn::Result<TokenStream> {
+        let decl: ast::ModelDecl = syn::parse2(input.clone())?;
+        if let Some(call) = replay_call(&decl, &input)? {
+            return Ok(call);
+        }
+        let replay = replay_macro(&decl);
         let lowered = lower::lower(decl)?;
-        emit::emit(lowered)
+        let mut out = emit::emit(lowered)?;
+        out.extend(replay);
+        Ok(out)
     };
     guarded(span, run).unwrap_or_else(syn::Error::into_compile_error)
 }
 
+/// The paths of the models a list of statements includes.
+fn includes(items: &[Item]) -> Vec<syn::Path> {
+    items
+        .iter()
+        .filter_map(|i| match i {
+            Item::Include(inc) => Some(inc.path.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Composition. A proc macro cannot read another invocation's tokens, so every model
+/// also defines a `__kane_model_Name!` macro that replays its declaration. For the
+/// first included model (here or inside an included one) whose declaration is not
+/// yet prepended as `@with Name { .. }`, this is a call of that macro which invokes
+/// `kane::model!` again with the declaration in front. `None` when all are here.
+fn replay_call(decl: &ast::ModelDecl, input: &TokenStream) -> syn::Result<Option<TokenStream>> {
+    let have: Vec<String> = decl.withs.iter().map(|(n, _)| n.to_string()).collect();
+    let mut pending = includes(&decl.items);
+    for (_, body) in &decl.withs {
+        let crate::parse::Items(items) = syn::parse2(body.clone())?;
+        pending.extend(includes(&items));
+    }
+    for path in pending {
+        let Some(last) = path.segments.last() else {
+            continue;
+        };
+        if have.contains(&last.ident.to_string()) {
+            continue;
+        }
+        let mut mac = path.clone();
+        if let Some(seg) = mac.segments.last_mut() {
+            seg.ident = format_ident!("__kane_model_{}", seg.ident, span = seg.ident.span());
+        }
+        let span = last.ident.span();
+        return Ok(Some(
+            quote_spanned! {span=> #mac ! { ::kane::model [ #input ] } },
+        ));
+    }
+    Ok(None)
+}
+
+/// The body with `include crate::...` written `include $crate::...`, so that a
+/// replay in another crate still names this crate's models.
+fn dollar_crate(body: &TokenStream) -> TokenStream {
+    use proc_macro2::{Punct, Spacing, TokenTree};
+    let mut out = Vec::new();
+    let mut after_include = false;
+    for t in body.clone() {
+        if let TokenTree::Ident(i) = &t
+            && after_include
+            && i == "crate"
+        {
+            out.push(TokenTree::Punct(Punct::new('$', Spacing::Alone)));
+        }
+        after_include = matches!(&t, TokenTree::Ident(i) if i == "include");
+        out.push(t);
+    }
+    out.into_iter().collect()
+}
+
+/// `__kane_model_Name!`: replays this model's declaration into a callback macro.
+/// Exported (so other crates can include the model) under a unique name, and
+/// re-exported as `__kane_model_Name` in the model's module, so that the path
+/// `module::__kane_model_Name!` works within the crate and from other crates alike.
+fn replay_macro(decl: &ast::ModelDecl) -> TokenStream {
+    let name = &decl.name;
+    let body = &dollar_crate(&decl.body);
+    // FNV-1a of the declaration: a stable, unique exported name.
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in format!("{name} {body}").bytes() {
+        hash ^= u64::from(b);
+        hash = hash.wrapping_mul(0x0100_0000_01b3);
+    }
+    let hidden = format_ident!("__kane_model_{}_{:016x}", name, hash);
+    let alias = format_ident!("__kane_model_{}", name);
+    quote! {
+        #[doc(hidden)]
+        #[macro_export]
+        macro_rules! #hidden {
+            ($m:path [ $($rest:tt)* ]) => { $m ! { @with #name { #body } $($rest)* } };
+        }
+        #[doc(hidden)]
+        #[allow(unused_imports)]
+        pub use #hidden as #alias;
+    }
+}
+
 /// The span of the model's name (the identifier after `model`), for errors that
 /// cannot be placed better; the call site when there is none.
-fn model_name_span(input: &proc_macro2::TokenStream) -> proc_macro2::Span {
+fn model_name_span(input: &TokenStream) -> proc_macro2::Span {
     let mut after_model = false;
     for t in input.clone() {
         if let proc_macro2::TokenTree::Ident(i) = t {

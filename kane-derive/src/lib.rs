@@ -38,8 +38,29 @@
 //!     small { states: 1 [psi, y, u3, u5], lambda: 1 [lambda] }
 //!     operating { u2 = Omega }                 // nonzero operating values of speeds
 //!     emit { second_order, state_matrix, nonlinear }      // default: all that exist
+//!     include crate::wheelset::WheelsetOnRails;           // a sub-model, every name shared
+//!     include crate::parts::Bob as left { g, l };          // prefixed: left_q, left_m, ...
 //! }
 //! ```
+//!
+//! ## Composition
+//!
+//! `include path::Model as prefix { shared, names };` lowers the statements of another
+//! declared model here, with every name it declares (symbols, frames, points, `let`s,
+//! bodies) prefixed by `prefix_` except the listed shared names, `N`, `O`, `t` and the
+//! speed parameter; its constraints, independent speeds and small groups (merged by
+//! group name) come along; its `emit` does not. Without `as`, every name is shared
+//! (`Wheelset` is `WheelsetOnRails` plus the suspension this way). Shared parameters
+//! the including model already declares are not declared again. A model included twice
+//! under two prefixes gives two copies (the bogie's two wheelsets).
+//!
+//! How it works across crates: a proc macro cannot read another invocation's tokens, so
+//! every model also defines `__kane_model_Name!`, which replays its declaration (an
+//! exported `macro_rules!` under a unique name, re-exported in the model's module). A
+//! model with includes expands first to a call of that macro, which invokes
+//! `kane::model!` again with the included declaration prepended as `@with Name { .. }`.
+//! Use a path that names the model from where the including model is declared
+//! (`crate::module::Model`, or `other_crate::module::Model`).
 //!
 //! Expressions are Rust syntax over names: numbers, `+ - * /`, unary minus, unit
 //! vectors `F.x` (`F.y`, `F.z`), `sin cos tan sqrt`, `pow(x, n)` (Rust's `^` binds
@@ -82,6 +103,7 @@ mod emit;
 mod expand;
 mod lower;
 mod parse;
+mod rename;
 mod value;
 
 use expand::expand;

@@ -73,6 +73,12 @@ pub struct Lowered {
     pub emit: Emit,
     /// Where things were declared.
     pub sites: Sites,
+    /// Bodies of included models, replayed by their macros (`@with`).
+    withs: Vec<(Ident, proc_macro2::TokenStream)>,
+    /// Depth of `include` being lowered (0: the model's own statements).
+    including: usize,
+    /// Small groups collected from every `small` (the model's and included ones).
+    small_groups: Vec<(String, u32, Vec<Symbol>)>,
 }
 
 /// An error spanned on all of `tokens` (first to last token).
@@ -132,7 +138,8 @@ fn names(cx: &Context, syms: &[Symbol]) -> String {
 }
 
 /// Lower a model declaration.
-pub fn lower(decl: ModelDecl) -> syn::Result<Lowered> {
+pub fn lower(mut decl: ModelDecl) -> syn::Result<Lowered> {
+    let withs = std::mem::take(&mut decl.withs);
     let mut cx = Context::new();
     let newtonian = decl.items.iter().find_map(|i| match i {
         Item::Newtonian(n) => Some(n.clone()),
@@ -184,28 +191,22 @@ pub fn lower(decl: ModelDecl) -> syn::Result<Lowered> {
             model: model_span,
             names: BTreeMap::new(),
         },
+        withs,
+        including: 0,
+        small_groups: Vec::new(),
     };
     let mut errors = Errors::default();
     let mut independent: Option<(Vec<Ident>, Span)> = None;
     let mut seen = Seen::default();
     for item in decl.items {
-        let names = declared(&item);
-        let taken: Vec<bool> = names
-            .iter()
-            .map(|n| out.env.names.contains_key(&n.to_string()))
-            .collect();
-        // A name that is taken is reported before kane-core sees the statement.
-        let free = names.iter().try_for_each(|n| out.env.check_free(n));
-        if let Err(e) = free.and_then(|()| out.item(item, &mut independent, &mut seen)) {
-            errors.push(e);
-            // Names this statement failed to declare, or declared again: their later
-            // uses would only repeat this error.
-            for (n, was) in names.iter().zip(taken) {
-                if was || !out.env.names.contains_key(&n.to_string()) {
-                    out.env.poison(n);
-                }
-            }
+        out.statement(item, &mut independent, &mut seen, &mut errors);
+    }
+    if !out.small_groups.is_empty() {
+        let mut orders = Orders::new();
+        for (name, order, syms) in &out.small_groups {
+            orders = orders.group(name, *order, syms);
         }
+        out.env.model.small(orders);
     }
     if out.env.model.speeds().is_empty() {
         if errors.0.is_none() {
@@ -228,6 +229,8 @@ pub fn lower(decl: ModelDecl) -> syn::Result<Lowered> {
 /// Statements that may appear once, and counts across statements.
 #[derive(Default)]
 struct Seen {
+    /// An included model declared independent speeds (then more lists may follow).
+    included_independent: bool,
     newtonian: bool,
     small: bool,
     operating: bool,
@@ -245,6 +248,95 @@ fn twice(span: Span, what: &str) -> syn::Error {
 }
 
 impl Lowered {
+    /// Lower one statement, collecting its error.
+    fn statement(
+        &mut self,
+        item: Item,
+        independent: &mut Option<(Vec<Ident>, Span)>,
+        seen: &mut Seen,
+        errors: &mut Errors,
+    ) {
+        if let Item::Include(inc) = item {
+            if let Err(e) = self.include(inc, independent, seen, errors) {
+                errors.push(e);
+            }
+            return;
+        }
+        let names = declared(&item);
+        let taken: Vec<bool> = names
+            .iter()
+            .map(|n| self.env.names.contains_key(&n.to_string()))
+            .collect();
+        // A name that is taken is reported before kane-core sees the statement.
+        let free = names.iter().try_for_each(|n| self.env.check_free(n));
+        if let Err(e) = free.and_then(|()| self.item(item, independent, seen)) {
+            errors.push(e);
+            // Names this statement failed to declare, or declared again: their later
+            // uses would only repeat this error.
+            for (n, was) in names.iter().zip(taken) {
+                if was || !self.env.names.contains_key(&n.to_string()) {
+                    self.env.poison(n);
+                }
+            }
+        }
+    }
+
+    /// `include path::Model as prefix { shared };`: the included model's statements,
+    /// renamed, lowered here. Shared parameters, the speed parameter and time that
+    /// this model already has are not declared again.
+    fn include(
+        &mut self,
+        inc: crate::ast::IncludeDecl,
+        independent: &mut Option<(Vec<Ident>, Span)>,
+        seen: &mut Seen,
+        errors: &mut Errors,
+    ) -> syn::Result<()> {
+        let Some(last) = inc.path.segments.last() else {
+            return Err(err(&inc.path, "expected the path of a model"));
+        };
+        let name = last.ident.clone();
+        let Some(body) = self
+            .withs
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, b)| b.clone())
+        else {
+            return Err(internal(
+                &inc.path,
+                "the included model's declaration was not replayed",
+            ));
+        };
+        if self.including > 8 {
+            return Err(err(
+                &inc.path,
+                "models include each other more than 8 levels deep: is an include cyclic?",
+            ));
+        }
+        let crate::parse::Items(items) = syn::parse2(body)?;
+        let items = crate::rename::rename(items, &inc);
+        let items: Vec<Item> = items
+            .into_iter()
+            .filter_map(|it| match it {
+                Item::Parameters(list) => {
+                    let list: Vec<Named> = list
+                        .into_iter()
+                        .filter(|n| !self.env.names.contains_key(&n.name.to_string()))
+                        .collect();
+                    (!list.is_empty()).then_some(Item::Parameters(list))
+                }
+                Item::Speed(_) if self.speed.is_some() => None,
+                Item::Time(t) if self.env.names.contains_key(&t.to_string()) => None,
+                other => Some(other),
+            })
+            .collect();
+        self.including += 1;
+        for it in items {
+            self.statement(it, independent, seen, errors);
+        }
+        self.including -= 1;
+        Ok(())
+    }
+
     fn symbols(
         &mut self,
         list: &[Named],
@@ -273,6 +365,8 @@ impl Lowered {
         seen: &mut Seen,
     ) -> syn::Result<()> {
         match item {
+            // Handled by `statement`.
+            Item::Include(inc) => return Err(internal(&inc.path, "include lowered as an item")),
             Item::Parameters(list) => {
                 let syms = self.symbols(&list, Role::Parameter, "parameter")?;
                 self.params.extend(list.into_iter().zip(syms));
@@ -345,20 +439,34 @@ impl Lowered {
             }
             Item::Independent(list) => {
                 let span = list.first().map_or(self.name.span(), Ident::span);
-                if independent.is_some() {
-                    return Err(twice(span, "independent"));
+                match independent {
+                    // Included models bring their own independent speeds.
+                    Some((all, _)) if self.including > 0 || seen.included_independent => {
+                        all.extend(list);
+                    }
+                    Some(_) => return Err(twice(span, "independent")),
+                    None => *independent = Some((list, span)),
                 }
-                *independent = Some((list, span));
+                if self.including > 0 {
+                    seen.included_independent = true;
+                }
             }
             Item::Small(groups) => {
                 let span = groups.first().map_or(self.name.span(), |g| g.name.span());
-                if seen.small {
+                if seen.small && self.including == 0 && self.sites.small.is_some() {
                     return Err(twice(span, "small"));
                 }
-                seen.small = true;
-                self.sites.small = Some(span);
-                let mut orders = Orders::new();
-                let mut all: Vec<Symbol> = Vec::new();
+                if self.including == 0 {
+                    seen.small = true;
+                    self.sites.small = Some(span);
+                } else if self.sites.small.is_none() {
+                    self.sites.small = Some(span);
+                }
+                let mut all: Vec<Symbol> = self
+                    .small_groups
+                    .iter()
+                    .flat_map(|g| g.2.iter().copied())
+                    .collect();
                 for g in groups {
                     if g.order == 0 {
                         return Err(syn::Error::new(
@@ -390,16 +498,29 @@ impl Lowered {
                             ),
                         ));
                     }
-                    orders = orders.group(&g.name.to_string(), g.order, &syms);
+                    let gname = g.name.to_string();
+                    match self.small_groups.iter_mut().find(|x| x.0 == gname) {
+                        Some(x) if x.1 != g.order => {
+                            return Err(syn::Error::new(
+                                g.order_span,
+                                format!(
+                                    "the small group `{gname}` has order {} elsewhere (an \
+                                     included model): give it the same order",
+                                    x.1
+                                ),
+                            ));
+                        }
+                        Some(x) => x.2.extend(syms),
+                        None => self.small_groups.push((gname, g.order, syms)),
+                    }
                 }
-                self.env.model.small(orders);
             }
             Item::Operating(list) => {
                 let span = list.first().map_or(self.name.span(), |p| p.0.span());
-                if seen.operating {
+                if seen.operating && self.including == 0 {
                     return Err(twice(span, "operating"));
                 }
-                seen.operating = true;
+                seen.operating |= self.including == 0;
                 self.sites.operating = Some(span);
                 let mut errors = Errors::default();
                 for (name, value) in list {

@@ -26,13 +26,14 @@ mod kw {
     syn::custom_keyword!(small);
     syn::custom_keyword!(operating);
     syn::custom_keyword!(emit);
+    syn::custom_keyword!(include);
 }
 
 /// The statement keywords, for error messages.
 const STATEMENTS: &str = "`parameters`, `speed`, `time`, `newtonian`, `coordinates`, \
     `speeds`, `frame`, `point`, `let`, `ang_vel(..) =`, `vel(..) =`, `rate(..) =`, \
     `force(..) =`, `torque(..) =`, `body`, `particle`, `constraint`, `holonomic`, \
-    `independent`, `small`, `operating` or `emit`";
+    `independent`, `small`, `operating`, `emit` or `include`";
 
 /// Doc strings of `///` comments.
 fn docs(attrs: &[Attribute]) -> syn::Result<Vec<String>> {
@@ -58,6 +59,18 @@ fn docs(attrs: &[Attribute]) -> syn::Result<Vec<String>> {
 
 impl Parse for ModelDecl {
     fn parse(input: ParseStream) -> syn::Result<Self> {
+        let mut withs = Vec::new();
+        while input.peek(Token![@]) {
+            input.parse::<Token![@]>()?;
+            let kw: Ident = input.parse()?;
+            if kw != "with" {
+                return Err(syn::Error::new(kw.span(), "internal: expected `@with`"));
+            }
+            let name: Ident = input.parse()?;
+            let inner;
+            braced!(inner in input);
+            withs.push((name, inner.parse::<proc_macro2::TokenStream>()?));
+        }
         let attrs = input.call(Attribute::parse_outer)?;
         let docs = docs(&attrs)?;
         let vis: Visibility = input.parse()?;
@@ -68,6 +81,7 @@ impl Parse for ModelDecl {
         let name: Ident = input.parse()?;
         let body;
         braced!(body in input);
+        let raw: proc_macro2::TokenStream = body.fork().parse()?;
         let mut items = Vec::new();
         while !body.is_empty() {
             items.push(body.parse()?);
@@ -76,6 +90,8 @@ impl Parse for ModelDecl {
             return Err(input.error("one model per `kane::model!` block: nothing may follow it"));
         }
         Ok(ModelDecl {
+            withs,
+            body: raw,
             docs,
             vis,
             name,
@@ -369,6 +385,33 @@ impl Parse for Item {
             input.parse::<kw::emit>()?;
             return Ok(Item::Emit(ident_list(input)?));
         }
+        if look.peek(kw::include) {
+            input.parse::<kw::include>()?;
+            let path: syn::Path = input.parse()?;
+            let alias: Option<Ident> = if input.peek(Token![as]) {
+                input.parse::<Token![as]>()?;
+                Some(input.parse()?)
+            } else {
+                None
+            };
+            let shared = if input.peek(syn::token::Brace) {
+                if alias.is_none() {
+                    return Err(input.error(
+                        "an `include` without `as prefix` shares every name already: \
+                         write `include path::Model as lead { shared, names };` to prefix the others",
+                    ));
+                }
+                ident_list(input)?
+            } else {
+                Vec::new()
+            };
+            semi(input, "the `include`", &path)?;
+            return Ok(Item::Include(crate::ast::IncludeDecl {
+                path,
+                alias,
+                shared,
+            }));
+        }
         if input.peek(Ident) && input.peek2(syn::token::Paren) {
             return assignment(input);
         }
@@ -386,6 +429,7 @@ impl Parse for Item {
                     "let",
                     "body",
                     "particle",
+                    "include",
                     "constraint",
                     "holonomic",
                     "independent",
@@ -401,5 +445,18 @@ impl Parse for Item {
             input.span(),
             format!("expected a statement{hint}: {STATEMENTS}"),
         ))
+    }
+}
+
+/// The statements of a model body (an included model's replayed tokens).
+pub struct Items(pub Vec<Item>);
+
+impl Parse for Items {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let mut items = Vec::new();
+        while !input.is_empty() {
+            items.push(input.parse()?);
+        }
+        Ok(Items(items))
     }
 }

@@ -7,4 +7,4 @@ pub mod reference;
 pub mod wheelset;
 
 pub use reference::{CorrectedEq93, GargDukkipatiEq97, PrintedEq93};
-pub use wheelset::{Wheelset, WheelsetLiteral};
+pub use wheelset::{Wheelset, WheelsetLiteral, WheelsetOnRails};

@@ -28,9 +28,11 @@
 //! [`WheelsetLiteral`] keeps the literal contact frames, for comparison.
 
 kane::model! {
-    /// The Tu (2020) wheelset on tangent track, with the contact point where the
-    /// knife-edge rail is tangent to the yawed coned tread (see the module docs).
-    pub model Wheelset {
+    /// The Tu (2020) wheelset on the rails, without its suspension: body, contact
+    /// geometry (the contact point where the knife-edge rail is tangent to the yawed
+    /// coned tread, see the module docs), constraints, creep forces and axle load.
+    /// [`Wheelset`] and the bogie include it.
+    pub model WheelsetOnRails {
         parameters {
             /// Half the lateral distance between the nominal contact points.
             a: "m",
@@ -52,24 +54,11 @@ kane::model! {
             f22: "N m^2",
             /// Longitudinal creep coefficient.
             f33: "N",
-            /// Longitudinal suspension stiffness (each side).
-            k_x: "N/m",
-            /// Longitudinal suspension damping (each side).
-            c_x: "N s/m",
-            /// Lateral suspension stiffness (each side).
-            k_y: "N/m",
-            /// Lateral suspension damping (each side).
-            c_y: "N s/m",
-            /// Yaw suspension stiffness, 2 b^2 k_x (eq. (70)).
-            k_psi: "N m/rad",
-            /// Yaw suspension damping, 2 b^2 c_x (eq. (70)).
-            c_psi: "N m s/rad",
             /// Axle load, including the wheelset's weight.
             W_A: "N",
         }
         /// Forward speed on the track.
         speed V: "m/s";
-        time t;
         coordinates { x, y, z, psi, phi, spin }
         speeds { u1, u2, u3, u4, u5, u6 }
         frame A = N.rotate(z, psi);
@@ -103,10 +92,35 @@ kane::model! {
         torque(D) = (f12*xi_2L - f22*xi_spL)*l.z;
         force(Q) = -f33*xi_1R*r.x - (f11*xi_2R + f12*xi_spR)*r.y;
         torque(D) = (f12*xi_2R - f22*xi_spR)*r.z;
-        force(G) = -(2*k_x*(x - V*t) + 2*c_x*(u4 - V))*N.x - (2*k_y*y + 2*c_y*u5)*N.y - W_A*N.z;
-        torque(D) = -(k_psi*psi + c_psi*u3)*N.z;
+        force(G) = -W_A*N.z;
         body wheelset { frame: D, center: G, mass: m, inertia: principal(B, I1, I2, I1) }
         small { states: 1 [psi, phi, y, u3, u5], lambda: 1 [lambda] }
+    }
+}
+
+kane::model! {
+    /// The Tu (2020) wheelset on tangent track: [`WheelsetOnRails`] plus the
+    /// suspension (68)-(70) to a frame moving at V, so its longitudinal spring and
+    /// damper act on `x - V t` and `u4 - V` and vanish at constant V.
+    pub model Wheelset {
+        include crate::wheelset::WheelsetOnRails;
+        parameters {
+            /// Longitudinal suspension stiffness (each side).
+            k_x: "N/m",
+            /// Longitudinal suspension damping (each side).
+            c_x: "N s/m",
+            /// Lateral suspension stiffness (each side).
+            k_y: "N/m",
+            /// Lateral suspension damping (each side).
+            c_y: "N s/m",
+            /// Yaw suspension stiffness, 2 b^2 k_x (eq. (70)).
+            k_psi: "N m/rad",
+            /// Yaw suspension damping, 2 b^2 c_x (eq. (70)).
+            c_psi: "N m s/rad",
+        }
+        time t;
+        force(G) = -(2*k_x*(x - V*t) + 2*c_x*(u4 - V))*N.x - (2*k_y*y + 2*c_y*u5)*N.y;
+        torque(D) = -(k_psi*psi + c_psi*u3)*N.z;
     }
 }
 
@@ -224,4 +238,24 @@ macro_rules! paper_parameters {
     };
 }
 paper_parameters!(Wheelset);
+
+impl WheelsetOnRails {
+    /// The parameters of the paper's section 5 that the wheelset on the rails uses.
+    pub fn paper() -> Self {
+        let w = Wheelset::paper();
+        WheelsetOnRails {
+            a: w.a,
+            r0: w.r0,
+            lambda: w.lambda,
+            m: w.m,
+            I1: w.I1,
+            I2: w.I2,
+            f11: w.f11,
+            f12: w.f12,
+            f22: w.f22,
+            f33: w.f33,
+            W_A: w.W_A,
+        }
+    }
+}
 paper_parameters!(WheelsetLiteral);
