@@ -24,6 +24,21 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use expand::expand;
 use std::hint::black_box;
 
+/// The braced body of a `model Name { .. }` block.
+fn body_of(tokens: &proc_macro2::TokenStream) -> proc_macro2::TokenStream {
+    tokens
+        .clone()
+        .into_iter()
+        .filter_map(|t| match t {
+            proc_macro2::TokenTree::Group(g) if g.delimiter() == proc_macro2::Delimiter::Brace => {
+                Some(g.stream())
+            }
+            _ => None,
+        })
+        .last()
+        .unwrap_or_default()
+}
+
 /// The token bodies of every `kane::model! { ... }` in a source file.
 fn blocks(path: &str) -> Vec<(String, proc_macro2::TokenStream)> {
     let text = std::fs::read_to_string(path).expect("models/src/wheelset.rs");
@@ -60,7 +75,22 @@ fn blocks(path: &str) -> Vec<(String, proc_macro2::TokenStream)> {
 fn bench(c: &mut Criterion) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/src/wheelset.rs");
     let mut g = c.benchmark_group("expand");
-    for (name, tokens) in blocks(path) {
+    let all = blocks(path);
+    for (name, tokens) in &all {
+        // A model that includes others is expanded with their declarations prepended,
+        // as their replay macros would do: the cost of the real expansion, not of the
+        // first step that calls a replay macro.
+        let mut withs = proc_macro2::TokenStream::new();
+        for (other, body) in &all {
+            let included = format!("include crate :: wheelset :: {other}");
+            if other != name && tokens.to_string().contains(&included) {
+                let ident = proc_macro2::Ident::new(other, proc_macro2::Span::call_site());
+                let inner = body_of(body);
+                withs.extend(quote::quote!(@with #ident { #inner }));
+            }
+        }
+        let tokens: proc_macro2::TokenStream = withs.into_iter().chain(tokens.clone()).collect();
+        let name = name.clone();
         let out = expand(tokens.clone());
         let text = out.to_string();
         assert!(

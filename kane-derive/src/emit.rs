@@ -287,7 +287,15 @@ fn matrix_ty(r: usize, c: usize) -> TokenStream {
 /// `SMatrix::from_row_slice(&[...])` of the given outputs.
 fn matrix_value(r: usize, c: usize, outs: &[TokenStream]) -> TokenStream {
     let ty = matrix_ty(r, c);
-    quote!(<#ty>::from_row_slice(&[#(#outs),*]))
+    // Each entry bound first: an array of bare `a - b` entries, all spanned at the
+    // invocation, trips clippy's `possible_missing_comma` in the user's crate.
+    let names: Vec<proc_macro2::Ident> = (0..outs.len())
+        .map(|i| quote::format_ident!("__e{}", i))
+        .collect();
+    quote!({
+        #(let #names: f64 = #outs;)*
+        <#ty>::from_row_slice(&[#(#names),*])
+    })
 }
 
 fn doc_block(title: &str, eqs: &[&Eq]) -> TokenStream {
@@ -597,6 +605,18 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
                 a.fixed_view_mut::<#nuv, #nuv>(#nqv, #nqv).copy_from(&(-mc));
                 ::core::result::Result::Ok(a)
             }
+
+            /// The linear first-order right-hand side `x' = A x` (see `state_matrix`).
+            ///
+            /// # Errors
+            /// A singular mass matrix at these parameters.
+            #vis fn linear_rhs(
+                &self,
+                speed: f64,
+                x: &::kane::__private::nalgebra::SVector<f64, #ns>,
+            ) -> ::core::result::Result<::kane::__private::nalgebra::SVector<f64, #ns>, ::kane::core::Error> {
+                ::core::result::Result::Ok(self.state_matrix(speed)? * x)
+            }
         });
     }
     if low.emit.second_order
@@ -763,7 +783,7 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
             #(#fields,)*
         }
 
-        #[allow(non_snake_case, clippy::all)]
+        #[allow(non_snake_case)]
         impl #name {
             /// The linear state: state coordinates, then independent speeds.
             #vis const STATE_NAMES: [&'static str; #ns] = [#(#state_names),*];
