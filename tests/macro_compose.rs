@@ -88,3 +88,38 @@ fn an_included_model_can_be_extended() {
         "{texts:?}"
     );
 }
+
+kane::model! {
+    /// A pendulum attached to a cart: the included pendulum's origin is the cart point.
+    pub model CartBob {
+        parameters { m0: "kg" }
+        coordinates { x }
+        speeds { v }
+        rate(x) = v;
+        point C = O + x*N.x;
+        particle cart { point: C, mass: m0 }
+        include crate::parts::Bob as p { g, l } at N, C;
+        small { states: 1 [x, v] }
+    }
+}
+
+#[test]
+fn an_attached_sub_model_moves_with_its_point() {
+    let (m0, m, l, g) = (2.0, 0.5, 0.8, 9.81);
+    let s = CartBob { m0, p_m: m, l, g };
+    let a = s.state_matrix_dyn(0.0).unwrap();
+    let w2: Vec<f64> = a
+        .complex_eigenvalues()
+        .iter()
+        .filter(|z| z.im > 1e-9)
+        .map(|z| z.im * z.im)
+        .collect();
+    // Pendulum on a free cart: omega^2 = g (m0 + m) / (m0 l).
+    let expected = g * (m0 + m) / (m0 * l);
+    assert_eq!(w2.len(), 1, "{w2:?}");
+    assert!(
+        (w2[0] - expected).abs() < 1e-9 * expected,
+        "{} vs {expected}",
+        w2[0]
+    );
+}

@@ -79,6 +79,9 @@ pub struct IncludeDecl {
     pub alias: Option<Ident>,
     /// Names the sub-model shares with this one (parameters, say).
     pub shared: Vec<Ident>,
+    /// `at F` or `at F, P`: the frame (and point) that stand for the sub-model's
+    /// Newtonian frame `N` (and origin `O`).
+    pub attach: Option<(Ident, Option<Ident>)>,
 }
 
 /// A statement of the model block.

@@ -40,6 +40,7 @@
 //!     emit { second_order, state_matrix, nonlinear }      // default: all that exist
 //!     include crate::wheelset::WheelsetOnRails;           // a sub-model, every name shared
 //!     include crate::parts::Bob as left { g, l };          // prefixed: left_q, left_m, ...
+//!     include crate::parts::Bob as p { g, l } at N, C;     // attached: its N, O are N, C
 //! }
 //! ```
 //!
@@ -52,7 +53,11 @@
 //! group name) come along; its `emit` does not. Without `as`, every name is shared
 //! (`Wheelset` is `WheelsetOnRails` plus the suspension this way). Shared parameters
 //! the including model already declares are not declared again. A model included twice
-//! under two prefixes gives two copies (the bogie's two wheelsets).
+//! under two prefixes gives two copies (the bogie's two wheelsets). `at F, P` attaches
+//! the sub-model: its Newtonian frame `N` and origin `O` stand for the frame `F` and
+//! point `P` here (a pendulum hung from a cart point). Declared `vel(..)` and
+//! `ang_vel(..)` remain velocities in the Newtonian frame, so attach to a moving frame
+//! only sub-models whose speeds come from rates and positions.
 //!
 //! How it works across crates: a proc macro cannot read another invocation's tokens, so
 //! every model also defines `__kane_model_Name!`, which replays its declaration (an

@@ -27,6 +27,7 @@ mod kw {
     syn::custom_keyword!(operating);
     syn::custom_keyword!(emit);
     syn::custom_keyword!(include);
+    syn::custom_keyword!(at);
 }
 
 /// The statement keywords, for error messages.
@@ -405,11 +406,25 @@ impl Parse for Item {
             } else {
                 Vec::new()
             };
+            let attach = if input.peek(kw::at) {
+                input.parse::<kw::at>()?;
+                let frame: Ident = input.parse()?;
+                let point = if input.peek(Token![,]) {
+                    input.parse::<Token![,]>()?;
+                    Some(input.parse::<Ident>()?)
+                } else {
+                    None
+                };
+                Some((frame, point))
+            } else {
+                None
+            };
             semi(input, "the `include`", &path)?;
             return Ok(Item::Include(crate::ast::IncludeDecl {
                 path,
                 alias,
                 shared,
+                attach,
             }));
         }
         if input.peek(Ident) && input.peek2(syn::token::Paren) {

@@ -35,11 +35,16 @@ fn declared(items: &[Item]) -> BTreeSet<String> {
 struct Renamer {
     prefix: String,
     local: BTreeSet<String>,
+    /// `N` and `O` of the sub-model become these (attachment).
+    mapped: Vec<(String, Ident)>,
 }
 
 impl Renamer {
     fn ident(&self, i: &mut Ident) {
-        if self.local.contains(&i.to_string()) {
+        let name = i.to_string();
+        if let Some((_, to)) = self.mapped.iter().find(|(from, _)| *from == name) {
+            *i = Ident::new(&to.to_string(), i.span());
+        } else if self.local.contains(&name) {
             *i = Ident::new(&format!("{}{}", self.prefix, i), i.span());
         }
     }
@@ -82,11 +87,25 @@ impl VisitMut for Renamer {
 /// The included model's statements, renamed for `inc`. `shared` names stay as they
 /// are; `N`, `O` and `t` are always shared.
 pub fn rename(items: Vec<Item>, inc: &IncludeDecl) -> Vec<Item> {
+    let mut mapped = Vec::new();
+    if let Some((frame, point)) = &inc.attach {
+        mapped.push(("N".to_string(), frame.clone()));
+        if let Some(p) = point {
+            mapped.push(("O".to_string(), p.clone()));
+        }
+    }
     let Some(alias) = &inc.alias else {
-        // No prefix: the statements as they are, without the including model's choices.
+        // No prefix: the statements as they are (attached if asked), without the
+        // including model's choices.
+        let mut r = Renamer {
+            prefix: String::new(),
+            local: BTreeSet::new(),
+            mapped,
+        };
+        let none = Ident::new("_", proc_macro2::Span::call_site());
         return items
             .into_iter()
-            .filter(|i| !matches!(i, Item::Emit(_) | Item::Newtonian(_)))
+            .filter_map(|item| rename_item(&mut r, item, &none, false))
             .collect();
     };
     let mut local = declared(&items);
@@ -105,14 +124,15 @@ pub fn rename(items: Vec<Item>, inc: &IncludeDecl) -> Vec<Item> {
     let mut r = Renamer {
         prefix: format!("{alias}_"),
         local,
+        mapped,
     };
     items
         .into_iter()
-        .filter_map(|item| rename_item(&mut r, item, alias))
+        .filter_map(|item| rename_item(&mut r, item, alias, true))
         .collect()
 }
 
-fn rename_item(r: &mut Renamer, item: Item, alias: &Ident) -> Option<Item> {
+fn rename_item(r: &mut Renamer, item: Item, alias: &Ident, label: bool) -> Option<Item> {
     Some(match item {
         Item::Parameters(mut list) => {
             list.iter_mut().for_each(|n| r.ident(&mut n.name));
@@ -188,7 +208,9 @@ fn rename_item(r: &mut Renamer, item: Item, alias: &Ident) -> Option<Item> {
             Item::Particle { name, fields }
         }
         Item::Constraint(mut c) => {
-            c.label = format!("{alias}: {}", c.label);
+            if label {
+                c.label = format!("{alias}: {}", c.label);
+            }
             r.expr(&mut c.lhs);
             r.expr(&mut c.rhs);
             Item::Constraint(c)
