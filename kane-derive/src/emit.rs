@@ -440,6 +440,66 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         });
     }
     let first_order_end = eqs.len();
+    // Before the integrated coordinates are eliminated (the paper's (87)), when any are.
+    if !forms.integrated.is_empty() {
+        let all_q: Vec<Id> = lin.coordinates.iter().map(|q| cx.sym(*q)).collect();
+        for (r, u) in lin.speeds.iter().enumerate() {
+            let lhs: Vec<(Id, Id)> = lin.mass[r]
+                .iter()
+                .copied()
+                .zip(accel.iter().copied())
+                .collect();
+            let mut rhs: Vec<(Id, Id)> = Vec::new();
+            for (j, &c) in lin.damping[r].iter().enumerate() {
+                rhs.push((cx.neg(c), speed_ids[j]));
+            }
+            for (j, &k) in lin.stiffness[r].iter().enumerate() {
+                rhs.push((cx.neg(k), all_q[j]));
+            }
+            let z = cx.zero();
+            eqs.push(Eq {
+                label: format!("first-order {} before elimination", name_of(cx, *u)),
+                text: format!(
+                    "{} = {}",
+                    cx.to_text_linear(&lhs, z),
+                    cx.to_text_linear(&rhs, z)
+                ),
+                latex: format!(
+                    "{} = {}",
+                    cx.to_latex_linear(&lhs, z),
+                    cx.to_latex_linear(&rhs, z)
+                ),
+            });
+        }
+        // The rate relations that were integrated (the paper's (88)).
+        for (q, r) in &forms.integrated {
+            let none = |_: Symbol| None;
+            let rate = cx
+                .time_derivative(&[*r], &none)
+                .map_err(|e| internal(span, &format!("rate relation: {e}")))?[0];
+            eqs.push(Eq {
+                label: format!("rate relation {}", name_of(cx, *q)),
+                text: format!("{}' = {}", cx.name(*q), cx.to_text(rate)),
+                latex: format!(
+                    "\\dot{{{}}} = {}",
+                    kane_core::latex_name(cx.name(*q)),
+                    cx.to_latex(rate)
+                ),
+            });
+        }
+    }
+    // Every coordinate's linearised rate (the paper's (96)).
+    for (q, r) in &lin.kinematic {
+        eqs.push(Eq {
+            label: format!("linear kinematic {}", name_of(cx, *q)),
+            text: format!("{}' = {}", cx.name(*q), cx.to_text(*r)),
+            latex: format!(
+                "\\dot{{{}}} = {}",
+                kane_core::latex_name(cx.name(*q)),
+                cx.to_latex(*r)
+            ),
+        });
+    }
     for (k, q) in forms.coordinates.iter().enumerate() {
         let mut rhs: Vec<(Id, Id)> = forms.rates_speeds[k]
             .iter()
@@ -500,6 +560,34 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
                 label: format!("second-order {}", name_of(cx, *q)),
                 text: format!("{} = 0", cx.to_text_linear(&terms, z)),
                 latex: format!("{} = 0", cx.to_latex_linear(&terms, z)),
+            });
+        }
+    }
+    if let Some(so) = &forms.second_order {
+        for (what, m) in [("M", &so.mass), ("C", &so.damping), ("K", &so.stiffness)] {
+            let rows: Vec<String> = m
+                .iter()
+                .map(|r| {
+                    let cells: Vec<String> = r.iter().map(|e| cx.to_text(*e)).collect();
+                    format!("[{}]", cells.join(", "))
+                })
+                .collect();
+            let lrows: Vec<String> = m
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|e| cx.to_latex(*e))
+                        .collect::<Vec<_>>()
+                        .join(" & ")
+                })
+                .collect();
+            eqs.push(Eq {
+                label: format!("matrix {what}"),
+                text: format!("{what} = [{}]", rows.join(", ")),
+                latex: format!(
+                    "{what} = \\begin{{bmatrix}} {} \\end{{bmatrix}}",
+                    lrows.join(" \\\\ ")
+                ),
             });
         }
     }
