@@ -6,5 +6,5 @@
 pub mod reference;
 pub mod wheelset;
 
-pub use reference::{CorrectedEq93, GargDukkipatiEq97, PrintedEq93};
+pub use reference::{CorrectedEq93, GargDukkipatiEq97, GargDukkipatiEq97Reported, PrintedEq93};
 pub use wheelset::{Wheelset, WheelsetLiteral, WheelsetOnRails};

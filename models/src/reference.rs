@@ -51,6 +51,22 @@ impl CorrectedEq93 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GargDukkipatiEq97(pub Wheelset);
 
+/// Eq. (97) with the yaw gravitational stiffness `-a lambda W_A` instead of the printed
+/// `+a lambda W_A`: the form that gives the 166.9 km/h Tu (2020) reports for Garg and
+/// Dukkipati (the printed sign gives 167.92 km/h), and the sign the engine derives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GargDukkipatiEq97Reported(pub Wheelset);
+
+impl GargDukkipatiEq97Reported {
+    /// `(M, C, K)` at forward speed `v`.
+    pub fn matrices(&self, v: f64) -> Mck {
+        let p = &self.0;
+        let (m, c, mut k) = GargDukkipatiEq97(*p).matrices(v);
+        k[(0, 0)] -= 2.0 * p.a * p.lambda * p.W_A;
+        (m, c, k)
+    }
+}
+
 impl PrintedEq93 {
     /// `(M, C, K)` at forward speed `v`.
     pub fn matrices(&self, v: f64) -> Mck {
@@ -120,4 +136,5 @@ macro_rules! second_order_linear_model {
 }
 second_order_linear_model!(PrintedEq93);
 second_order_linear_model!(GargDukkipatiEq97);
+second_order_linear_model!(GargDukkipatiEq97Reported);
 second_order_linear_model!(CorrectedEq93);

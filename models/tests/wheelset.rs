@@ -73,3 +73,27 @@ fn generated_equations_carry_eqs_40_and_89() {
     assert!(texts.contains(&"phi = lambda*y/a"), "{texts:?}");
     assert_eq!(Wheelset::STATE_NAMES, ["y", "psi", "u3", "u5"]);
 }
+
+/// The paper reports 166.9 km/h for Garg and Dukkipati's (97); the print gives 167.92.
+/// With the yaw gravitational stiffness `-a lambda W_A` (the engine's sign) instead of
+/// the printed `+a lambda W_A`, (97) gives the reported figure.
+#[test]
+fn eq_97_reproduces_the_reported_figure_with_the_engines_sign() {
+    let p = Wheelset::paper();
+    let printed = models::GargDukkipatiEq97(p)
+        .critical_speed(5.0, 150.0)
+        .unwrap();
+    let signed = models::GargDukkipatiEq97Reported(p)
+        .critical_speed(5.0, 150.0)
+        .unwrap();
+    assert!(
+        (printed.speed * 3.6 - 166.9).abs() > 0.5,
+        "{}",
+        printed.speed * 3.6
+    );
+    assert!(
+        (signed.speed * 3.6 - 166.9).abs() < 0.05,
+        "{}",
+        signed.speed * 3.6
+    );
+}

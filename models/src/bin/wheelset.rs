@@ -5,7 +5,10 @@
 
 use kane::LinearModel;
 use kane::core::analysis::{AnalysisError, Crossing};
-use models::{CorrectedEq93, GargDukkipatiEq97, PrintedEq93, Wheelset, WheelsetLiteral};
+use models::{
+    CorrectedEq93, GargDukkipatiEq97, GargDukkipatiEq97Reported, PrintedEq93, Wheelset,
+    WheelsetLiteral,
+};
 
 /// Search interval for the critical speed, m/s.
 const LO: f64 = 5.0;
@@ -66,6 +69,11 @@ fn main() {
             "garg_dukkipati_eq97",
             "printed eq. (97), Garg and Dukkipati (1984)",
             &GargDukkipatiEq97(p),
+        ),
+        row(
+            "garg_dukkipati_eq97_minus_a_lambda_wa",
+            "eq. (97) with -a lambda W_A in K[psi][psi] (paper: 166.9)",
+            &GargDukkipatiEq97Reported(p),
         ),
         row(
             "eq93_plus_yaw_gravity",
