@@ -370,3 +370,144 @@ fn normal_contact_forces_at_the_operating_point() {
         "N_R = {n_r}, expected {expected}"
     );
 }
+
+/// The gravitational stiffnesses of (102)-(103) from the normal contact forces, by
+/// auxiliary speeds (Newton-Euler's view, a route independent of the Kane
+/// equations' stiffness): at a static state the normal forces are solved from the
+/// auxiliary equations (with the accelerations from Kane's equations), and their
+/// lateral resultant `F_g` and yaw moment `M_g` about G are differentiated
+/// numerically. The paper has `F_g = -(lambda/a) W_A y` and `M_g = 0`; with the
+/// contact point where the rail is tangent to the yawed cone, `M_g = a lambda W_A psi`
+/// to first order: the moment that the generated `K[psi][psi]` carries as
+/// `-a lambda W_A` (erratum 1).
+#[test]
+fn gravitational_stiffnesses_from_the_normal_forces() {
+    use kane_core::mechanics::Axis;
+    let mut cx = Context::new();
+    let mut w = wheelset(&mut cx, Contact::Tangency);
+    let m = &mut w.model;
+    let (g, p, q) = (
+        m.lookup_point("G").unwrap(),
+        m.lookup_point("P").unwrap(),
+        m.lookup_point("Q").unwrap(),
+    );
+    let (fl, fr) = (
+        m.frames().lookup("l").unwrap(),
+        m.frames().lookup("r").unwrap(),
+    );
+    let l3 = m.frames().unit(&cx, fl, Axis::Z);
+    let r3 = m.frames().unit(&cx, fr, Axis::Z);
+    m.auxiliary_speed(&mut cx, "w_L", g, l3.clone()).unwrap();
+    m.auxiliary_speed(&mut cx, "w_R", g, r3.clone()).unwrap();
+    let (nl, nr) = (cx.parameter("N_L").unwrap(), cx.parameter("N_R").unwrap());
+    let fl_v = l3.scale(&mut cx, nl);
+    let fr_v = r3.scale(&mut cx, nr);
+    m.constraint_force(p, fl_v.clone()).unwrap();
+    m.constraint_force(q, fr_v.clone()).unwrap();
+    let d = w.model.derive(&mut cx).unwrap();
+    let aux = d.auxiliary_equations(&mut cx).unwrap();
+    let eqs = d.equations(&mut cx).unwrap();
+    // The resultant normal force and its moment about G, in N.
+    let frames = w.model.frames();
+    let n = frames.newtonian();
+    let resultant = fl_v.add(&mut cx, &fr_v);
+    let fg = resultant.express_in(&mut cx, frames, n).unwrap()[1];
+    let rp = w.model.position(&mut cx, p).unwrap();
+    let rq = w.model.position(&mut cx, q).unwrap();
+    let rg = w.model.position(&mut cx, g).unwrap();
+    let rpg = rp.sub(&mut cx, &rg);
+    let rqg = rq.sub(&mut cx, &rg);
+    let ml = rpg.cross(&mut cx, frames, &fl_v).unwrap();
+    let mr = rqg.cross(&mut cx, frames, &fr_v).unwrap();
+    let mg_v = ml.add(&mut cx, &mr);
+    let mg = mg_v.express_in(&mut cx, frames, n).unwrap()[2];
+    let unknowns = [cx.lookup("N_L").unwrap(), cx.lookup("N_R").unwrap()];
+    let accels: Vec<Symbol> = d
+        .independent
+        .iter()
+        .map(|u| cx.derivative_symbol(*u).unwrap())
+        .collect();
+    let mut aux_split = Vec::new();
+    for &e in &aux {
+        aux_split.push(cx.linear_coefficients(e, &unknowns).unwrap());
+    }
+    let params = paper_parameters();
+    let get = |s: &str| params.iter().find(|p| p.0 == s).unwrap().1;
+    let (wa, a, lam) = (get("W_A"), get("a"), get("lambda"));
+    // (F_g, M_g) at a static state (psi, y), roll phi = lambda y / a, speeds zero,
+    // for a conicity `lam`.
+    let at_state = |cx: &Context, lam: f64, psi: f64, y: f64| -> (f64, f64) {
+        let base = |s: Symbol, acc: &[f64]| -> Option<f64> {
+            let n = cx.name(s);
+            if let Some(i) = accels.iter().position(|x| *x == s) {
+                return Some(acc[i]);
+            }
+            Some(match n {
+                "V" => 30.0,
+                "lambda" => lam,
+                "psi" => psi,
+                "y" => y,
+                "phi" => lam * y / a,
+                _ => params.iter().find(|p| p.0 == n).map_or(0.0, |p| p.1),
+            })
+        };
+        let zero = [0.0, 0.0];
+        let mm: Vec<f64> = eqs
+            .mass
+            .iter()
+            .flatten()
+            .map(|&e| cx.eval(e, &|s| base(s, &zero)).unwrap())
+            .collect();
+        let ff: Vec<f64> = eqs
+            .forcing
+            .iter()
+            .map(|&e| cx.eval(e, &|s| base(s, &zero)).unwrap())
+            .collect();
+        let det = mm[0] * mm[3] - mm[1] * mm[2];
+        let acc = [
+            (ff[0] * mm[3] - mm[1] * ff[1]) / det,
+            (mm[0] * ff[1] - ff[0] * mm[2]) / det,
+        ];
+        let mut am = [[0.0; 2]; 2];
+        let mut b = [0.0; 2];
+        for (i, (coeffs, rest)) in aux_split.iter().enumerate() {
+            for j in 0..2 {
+                am[i][j] = cx.eval(coeffs[j], &|s| base(s, &acc)).unwrap();
+            }
+            b[i] = -cx.eval(*rest, &|s| base(s, &acc)).unwrap();
+        }
+        let det = am[0][0] * am[1][1] - am[0][1] * am[1][0];
+        let n_l = (b[0] * am[1][1] - am[0][1] * b[1]) / det;
+        let n_r = (am[0][0] * b[1] - b[0] * am[1][0]) / det;
+        let with_n = |s: Symbol| match cx.name(s) {
+            "N_L" => Some(n_l),
+            "N_R" => Some(n_r),
+            _ => base(s, &acc),
+        };
+        (cx.eval(fg, &with_n).unwrap(), cx.eval(mg, &with_n).unwrap())
+    };
+    let h = 1e-6;
+    let slopes = |lam: f64| {
+        let (fg_p, _) = at_state(&cx, lam, 0.0, h);
+        let (fg_m, _) = at_state(&cx, lam, 0.0, -h);
+        let (_, mg_p) = at_state(&cx, lam, h, 0.0);
+        let (_, mg_m) = at_state(&cx, lam, -h, 0.0);
+        ((fg_p - fg_m) / (2.0 * h), (mg_p - mg_m) / (2.0 * h))
+    };
+    // Ratios to the first-order laws F_g = -(lambda/a) W_A y, M_g = a lambda W_A psi.
+    let ratio = |lam: f64| {
+        let (kf, km) = slopes(lam);
+        (kf / (-lam / a * wa), km / (a * lam * wa))
+    };
+    let (f_paper, m_paper) = ratio(lam);
+    let (f_small, m_small) = ratio(lam / 25.0);
+    eprintln!(
+        "at lambda = {lam}: F_g / (-(lambda/a) W_A y) = {f_paper:.4}, M_g / (a lambda W_A psi) = {m_paper:.4}"
+    );
+    eprintln!("at lambda = {}: {f_small:.5}, {m_small:.5}", lam / 25.0);
+    // Exact to first order in lambda: the ratios tend to 1 as lambda -> 0 (at the
+    // paper's lambda the higher-order creep terms, f11 lambda^2, are visible).
+    assert!((f_small - 1.0).abs() < 0.01, "{f_small}");
+    assert!((m_small - 1.0).abs() < 0.01, "{m_small}");
+    assert!((f_small - 1.0).abs() < (f_paper - 1.0).abs());
+}
