@@ -683,9 +683,10 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
                 let k = #k_val;
                 let t = #t_val;
                 let r = #r_val;
-                let lu = m.lu();
-                let mk = lu.solve(&k).ok_or_else(#singular)?;
-                let mc = lu.solve(&c).ok_or_else(#singular)?;
+                // Closed-form inverses up to 4 x 4 (nalgebra), LU beyond.
+                let mi = m.try_inverse().ok_or_else(#singular)?;
+                let mk = mi * k;
+                let mc = mi * c;
                 let mut a = <#state_ty>::zeros();
                 a.fixed_view_mut::<#nqv, #nqv>(0, 0).copy_from(&r);
                 a.fixed_view_mut::<#nqv, #nuv>(0, #nqv).copy_from(&t);

@@ -1,0 +1,51 @@
+//! Evaluation of the generated wheelset code against a hand-written nalgebra
+//! implementation of the printed eq. (93), in one benchmark group, and the critical
+//! speed by each route.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use kane::__private::nalgebra::{Matrix2, SMatrix, SVector};
+use kane::LinearModel;
+use models::{PrintedEq93, Wheelset};
+use std::hint::black_box;
+
+/// The printed (93) as a hand-written state matrix: `[[0, I], [-M^-1 K, -M^-1 C]]`.
+fn printed_state(p: &PrintedEq93, v: f64) -> SMatrix<f64, 4, 4> {
+    let (m, c, k): (Matrix2<f64>, Matrix2<f64>, Matrix2<f64>) = p.matrices(v);
+    let mi = m.try_inverse().unwrap_or_else(Matrix2::zeros);
+    let mk = -(mi * k);
+    let mc = -(mi * c);
+    let mut a = SMatrix::<f64, 4, 4>::zeros();
+    a[(0, 2)] = 1.0;
+    a[(1, 3)] = 1.0;
+    a.fixed_view_mut::<2, 2>(2, 0).copy_from(&mk);
+    a.fixed_view_mut::<2, 2>(2, 2).copy_from(&mc);
+    a
+}
+
+fn bench(c: &mut Criterion) {
+    let w = Wheelset::paper();
+    let printed = PrintedEq93(w);
+    let mut g = c.benchmark_group("wheelset_state_matrix");
+    g.bench_function("generated", |b| {
+        b.iter(|| black_box(w.state_matrix(black_box(46.0)).unwrap()))
+    });
+    g.bench_function("hand_written_eq93", |b| {
+        b.iter(|| black_box(printed_state(&printed, black_box(46.0))))
+    });
+    g.finish();
+    let x = SVector::<f64, 8>::from_column_slice(&[0.0, 1e-3, 0.0, 2e-3, 1e-3, 0.0, 0.01, -0.02]);
+    c.bench_function("wheelset_nonlinear_rhs", |b| {
+        b.iter(|| black_box(w.rhs(black_box(46.0), 0.0, &x).unwrap()))
+    });
+    let mut g = c.benchmark_group("wheelset_critical_speed");
+    g.bench_function("eigenvalues", |b| {
+        b.iter(|| black_box(w.critical_speed(5.0, 150.0).unwrap()))
+    });
+    g.bench_function("routh_hurwitz", |b| {
+        b.iter(|| black_box(w.critical_speed_routh(5.0, 150.0).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
