@@ -1,13 +1,12 @@
 //! The expression arena: hash-consing, symbols and canonical order.
 
-use crate::hash::{BuildPassThrough, StructHasher, salted};
+use crate::hash::StructHasher;
 use crate::node::Node;
 use crate::symbol::{Role, Symbol, SymbolInfo};
 use crate::{Error, Rational, Result};
 use rustc_hash::FxHashMap;
 use std::cell::{Cell, RefCell};
 use std::cmp::Ordering;
-use std::collections::HashMap;
 
 /// Handle of an interned expression. Equal expressions (in canonical form) share one id.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
@@ -165,6 +164,89 @@ impl std::ops::Index<usize> for Arena {
     }
 }
 
+/// The hash-consing table: open addressing with linear probing over 8-byte slots, each
+/// holding a node's tag (32 bits of its structural hash) and its id plus one (zero marks
+/// an empty slot). A slot's home position is the top bits of its tag, so a lookup
+/// usually reads one cache line, an insertion writes the line the lookup read, and
+/// growing re-places slots from their tags alone, without reading any node. Nodes with
+/// equal tags are told apart by their full hash and structure.
+struct InternTable {
+    slots: Vec<u64>,
+    /// Occupied slots.
+    len: usize,
+    /// `slots.len() == 1 << bits`.
+    bits: u32,
+}
+
+impl InternTable {
+    const MIN_BITS: u32 = 6;
+
+    fn new() -> Self {
+        InternTable {
+            slots: vec![0; 1 << Self::MIN_BITS],
+            len: 0,
+            bits: Self::MIN_BITS,
+        }
+    }
+
+    fn tag(hash: u128) -> u32 {
+        (hash as u64 >> 32) as u32
+    }
+
+    fn home(&self, tag: u32) -> usize {
+        (tag >> (32 - self.bits)) as usize
+    }
+
+    /// The id in a slot with this tag that `same` accepts, or else the position of the
+    /// empty slot that ends the probe.
+    #[inline]
+    fn find(&self, tag: u32, same: impl Fn(Id) -> bool) -> std::result::Result<Id, usize> {
+        let mask = self.slots.len() - 1;
+        let mut i = self.home(tag);
+        loop {
+            let s = self.slots[i];
+            if s == 0 {
+                return Err(i);
+            }
+            if (s >> 32) as u32 == tag {
+                let id = Id((s as u32).wrapping_sub(1));
+                if same(id) {
+                    return Ok(id);
+                }
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    /// Fill the empty slot `pos` that [`InternTable::find`] returned for `tag`.
+    #[inline]
+    fn insert_at(&mut self, pos: usize, tag: u32, id: Id) {
+        self.slots[pos] = (u64::from(tag) << 32) | u64::from(id.0.wrapping_add(1));
+        self.len += 1;
+        // At most half full, so probes stay short (a table of 2^32 slots, for more
+        // than 2^31 nodes, just fills up).
+        if self.len * 2 > self.slots.len() && self.bits < 32 {
+            self.grow();
+        }
+    }
+
+    fn grow(&mut self) {
+        let old = std::mem::replace(&mut self.slots, vec![0; 1 << (self.bits + 1)]);
+        self.bits += 1;
+        let mask = self.slots.len() - 1;
+        for s in old {
+            if s == 0 {
+                continue;
+            }
+            let mut i = self.home((s >> 32) as u32);
+            while self.slots[i] != 0 {
+                i = (i + 1) & mask;
+            }
+            self.slots[i] = s;
+        }
+    }
+}
+
 /// The arena that owns every expression and symbol.
 ///
 /// Expressions are immutable and interned: building the same canonical expression twice
@@ -173,10 +255,8 @@ impl std::ops::Index<usize> for Arena {
 /// stack, and memoise per node, so shared subexpressions are visited once.
 pub struct Context {
     pub(crate) nodes: Arena,
-    /// Hash-consing table: the low 64 bits of a node's (salted) structural hash to its id.
-    /// Equal keys of different nodes are told apart by comparing nodes and probing on
-    /// with the next salt (see [`Context::find_or_insert`]).
-    table: HashMap<u64, Id, BuildPassThrough>,
+    /// Hash-consing table (see [`InternTable`]).
+    table: InternTable,
     symbols: Vec<SymbolInfo>,
     sym_nodes: Vec<Id>,
     by_name: FxHashMap<String, Symbol>,
@@ -203,7 +283,7 @@ impl Context {
     pub fn new() -> Self {
         let mut ctx = Context {
             nodes: Arena::default(),
-            table: HashMap::default(),
+            table: InternTable::new(),
             symbols: Vec::new(),
             sym_nodes: Vec::new(),
             by_name: FxHashMap::default(),
@@ -325,14 +405,14 @@ impl Context {
         same: impl Fn(&P, &Node) -> bool,
         make: impl FnOnce(P) -> Node,
     ) -> Id {
-        let mut salt = 0u64;
-        let slot = loop {
-            let slot = salted(hash, salt) as u64;
-            match self.table.get(&slot) {
-                None => break slot,
-                Some(&id) if same(&parts, &self.nodes[id.index()].node) => return id,
-                Some(_) => salt += 1,
-            }
+        let tag = InternTable::tag(hash);
+        let nodes = &self.nodes;
+        let pos = match self.table.find(tag, |id| {
+            let data = &nodes[id.index()];
+            data.hash == hash && same(&parts, &data.node)
+        }) {
+            Ok(id) => return id,
+            Err(pos) => pos,
         };
         let id = Id(self.nodes.len() as u32);
         let node = make(parts);
@@ -344,9 +424,7 @@ impl Context {
             key,
             degree,
         });
-        // Last: the store to a (likely uncached) table bucket then completes in the
-        // background instead of stalling the key's construction.
-        self.table.insert(slot, id);
+        self.table.insert_at(pos, tag, id);
         id
     }
 

@@ -4,8 +4,6 @@
 //! order and identity must be the same on every run and machine, so this module owns
 //! its own small mixing function.
 
-use std::hash::{BuildHasherDefault, Hasher};
-
 /// Incremental structural hasher with two independent 64-bit lanes.
 #[derive(Clone, Copy)]
 pub(crate) struct StructHasher {
@@ -57,38 +55,4 @@ impl StructHasher {
     pub(crate) fn finish128(&self) -> u128 {
         ((mix(self.a ^ self.b.rotate_left(17)) as u128) << 64) | mix(self.b ^ K1) as u128
     }
-}
-
-/// A pass-through hasher for maps keyed by already well-mixed 64- or 128-bit hashes.
-#[derive(Default)]
-pub(crate) struct PassThrough(u64);
-
-impl Hasher for PassThrough {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = self.0.rotate_left(8) ^ u64::from(b);
-        }
-    }
-    fn write_u64(&mut self, i: u64) {
-        self.0 = i;
-    }
-    fn write_u128(&mut self, i: u128) {
-        self.0 = (i as u64) ^ ((i >> 64) as u64);
-    }
-}
-
-/// Builder for [`PassThrough`].
-pub(crate) type BuildPassThrough = BuildHasherDefault<PassThrough>;
-
-/// Hash with a salt, used to probe past (astronomically unlikely) collisions.
-pub(crate) fn salted(h: u128, salt: u64) -> u128 {
-    if salt == 0 {
-        return h;
-    }
-    let mut s = StructHasher::new(salt);
-    s.word128(h);
-    s.finish128()
 }
