@@ -699,6 +699,21 @@ impl Context {
         out
     }
 
+    /// Run `f` with scratch bits for every node, all clear; `f` must leave them clear.
+    /// (Should the shared bits be borrowed already, `f` gets a fresh set.)
+    pub(crate) fn with_scratch_bits<R>(&self, f: impl FnOnce(&mut [u64]) -> R) -> R {
+        let words = self.nodes.len().div_ceil(64);
+        match self.visited.try_borrow_mut() {
+            Ok(mut bits) => {
+                if bits.len() < words {
+                    bits.resize(words, 0);
+                }
+                f(&mut bits[..words])
+            }
+            Err(_) => f(&mut vec![0; words]),
+        }
+    }
+
     /// Number of distinct nodes reachable from `roots` (the DAG size).
     pub fn dag_size(&self, roots: &[Id]) -> usize {
         self.topo_order(roots).len()

@@ -29,9 +29,12 @@ impl<T> IdMap<T> {
         }
     }
 
-    /// True when a value is stored for `id`.
-    pub(crate) fn contains(&self, id: Id) -> bool {
-        self.index.get(id.index()).is_some_and(|&slot| slot > 0)
+    /// The value stored for `id`, to modify in place.
+    pub(crate) fn get_mut(&mut self, id: Id) -> Option<&mut T> {
+        match self.index.get(id.index()) {
+            Some(&slot) if slot > 0 => Some(&mut self.values[slot as usize - 1].1),
+            _ => None,
+        }
     }
 
     /// Store `value` for `id`, replacing an earlier value.
