@@ -318,7 +318,7 @@ impl PolyAlgebra<'_> {
                         let q = Rc::make_mut(&mut p);
                         q.factors.insert(pos, (d, 1));
                         q.id.set(None);
-                        Coef::Prod(p)
+                        self.settled(Coef::Prod(p))
                     }
                     // `d` is already a factor: exponents add, the general product decides.
                     Ok(_) => {
@@ -337,7 +337,8 @@ impl PolyAlgebra<'_> {
                         fs.extend_from_slice(&factors[..pos]);
                         fs.push((d, 1));
                         fs.extend_from_slice(&factors[pos..]);
-                        Self::prod(coeff.clone(), fs)
+                        let c = Self::prod(coeff.clone(), fs);
+                        self.settled(c)
                     }
                     Ok(_) => Coef::Id(self.ctx.mul(a, d)),
                 },
@@ -345,6 +346,19 @@ impl PolyAlgebra<'_> {
                 _ => Coef::Id(self.ctx.mul(a, d)),
             },
         }
+    }
+
+    /// `c`, interned now if it is a product too large to splice. Its node is needed
+    /// anyway (the next factor makes it a factor of its own, else it is a coefficient of
+    /// the result), and interning it where the eager product did keeps the nodes in the
+    /// order they had: ids order the `let`s of emitted Rust.
+    fn settled(&mut self, c: Coef) -> Coef {
+        if let Coef::Prod(p) = &c
+            && p.factors.len() > PRODUCT_SPLICE_LIMIT
+        {
+            self.id(&c);
+        }
+        c
     }
 
     /// `-v`: the same expression as `Context::linear_combination(0, [(v, -1)])`.
@@ -357,7 +371,7 @@ impl PolyAlgebra<'_> {
                 let q = Rc::make_mut(&mut p);
                 q.coeff = q.coeff.neg();
                 q.id.set(None);
-                return Coef::Prod(p);
+                return self.settled(Coef::Prod(p));
             }
             let id = self.id(&Coef::Prod(p));
             return self.neg_coef(Coef::Id(id));
