@@ -164,29 +164,18 @@ impl std::ops::Index<usize> for Arena {
     }
 }
 
-/// The hash-consing table: open addressing with linear probing, at most three quarters
-/// full. Slot `i` holds 16 bits of a node's structural hash in `tags[i]` (never zero;
-/// zero marks an empty slot) and, in `entries[i]`, 32 more bits of it with the node's id.
-/// A slot's home position is the top bits of those 32, so growing re-places slots from
-/// the entries alone, without reading any node. A lookup for a new node reads only the
-/// tags (2 bytes a slot: a probe stays within a cache line, and the tags of a table of
-/// a few hundred thousand nodes stay in cache); the insertion's store to `entries`
-/// completes in the background. Nodes with equal tags are told apart by their full hash
-/// and structure.
+/// The hash-consing table: open addressing with linear probing over 8-byte slots, each
+/// holding a node's tag (32 bits of its structural hash) and its id plus one (zero marks
+/// an empty slot). A slot's home position is the top bits of its tag, so a lookup
+/// usually reads one cache line, an insertion writes the line the lookup read, and
+/// growing re-places slots from their tags alone, without reading any node. Nodes with
+/// equal tags are told apart by their full hash and structure.
 struct InternTable {
-    tags: Vec<u16>,
-    entries: Vec<u64>,
+    slots: Vec<u64>,
     /// Occupied slots.
     len: usize,
-    /// `tags.len() == entries.len() == 1 << bits`.
+    /// `slots.len() == 1 << bits`.
     bits: u32,
-}
-
-/// Where a node goes in the [`InternTable`]: its tag and the bits that place it.
-#[derive(Clone, Copy)]
-struct TableKey {
-    tag: u16,
-    place: u32,
 }
 
 impl InternTable {
@@ -194,37 +183,33 @@ impl InternTable {
 
     fn new() -> Self {
         InternTable {
-            tags: vec![0; 1 << Self::MIN_BITS],
-            entries: vec![0; 1 << Self::MIN_BITS],
+            slots: vec![0; 1 << Self::MIN_BITS],
             len: 0,
             bits: Self::MIN_BITS,
         }
     }
 
-    fn key(hash: u128) -> TableKey {
-        TableKey {
-            tag: (hash >> 64) as u16 | 1,
-            place: (hash as u64 >> 32) as u32,
-        }
+    fn tag(hash: u128) -> u32 {
+        (hash as u64 >> 32) as u32
     }
 
-    fn home(&self, place: u32) -> usize {
-        (place >> (32 - self.bits)) as usize
+    fn home(&self, tag: u32) -> usize {
+        (tag >> (32 - self.bits)) as usize
     }
 
-    /// The id in a slot with this key's tag that `same` accepts, or else the position of
-    /// the empty slot that ends the probe.
+    /// The id in a slot with this tag that `same` accepts, or else the position of the
+    /// empty slot that ends the probe.
     #[inline]
-    fn find(&self, key: TableKey, same: impl Fn(Id) -> bool) -> std::result::Result<Id, usize> {
-        let mask = self.tags.len() - 1;
-        let mut i = self.home(key.place);
+    fn find(&self, tag: u32, same: impl Fn(Id) -> bool) -> std::result::Result<Id, usize> {
+        let mask = self.slots.len() - 1;
+        let mut i = self.home(tag);
         loop {
-            let t = self.tags[i];
-            if t == 0 {
+            let s = self.slots[i];
+            if s == 0 {
                 return Err(i);
             }
-            if t == key.tag {
-                let id = Id(self.entries[i] as u32);
+            if (s >> 32) as u32 == tag {
+                let id = Id((s as u32).wrapping_sub(1));
                 if same(id) {
                     return Ok(id);
                 }
@@ -233,35 +218,31 @@ impl InternTable {
         }
     }
 
-    /// Fill the empty slot `pos` that [`InternTable::find`] returned for `key`.
+    /// Fill the empty slot `pos` that [`InternTable::find`] returned for `tag`.
     #[inline]
-    fn insert_at(&mut self, pos: usize, key: TableKey, id: Id) {
-        self.tags[pos] = key.tag;
-        self.entries[pos] = (u64::from(key.place) << 32) | u64::from(id.0);
+    fn insert_at(&mut self, pos: usize, tag: u32, id: Id) {
+        self.slots[pos] = (u64::from(tag) << 32) | u64::from(id.0.wrapping_add(1));
         self.len += 1;
-        // At most three quarters full, so probes stay short (a table of 2^32 slots, for
-        // more than 3 * 2^30 nodes, just fills up).
-        if self.len * 4 > self.tags.len() * 3 && self.bits < 32 {
+        // At most half full, so probes stay short (a table of 2^32 slots, for more
+        // than 2^31 nodes, just fills up).
+        if self.len * 2 > self.slots.len() && self.bits < 32 {
             self.grow();
         }
     }
 
     fn grow(&mut self) {
-        let size = 1 << (self.bits + 1);
-        let old_tags = std::mem::replace(&mut self.tags, vec![0; size]);
-        let old_entries = std::mem::replace(&mut self.entries, vec![0; size]);
+        let old = std::mem::replace(&mut self.slots, vec![0; 1 << (self.bits + 1)]);
         self.bits += 1;
-        let mask = size - 1;
-        for (t, e) in old_tags.into_iter().zip(old_entries) {
-            if t == 0 {
+        let mask = self.slots.len() - 1;
+        for s in old {
+            if s == 0 {
                 continue;
             }
-            let mut i = self.home((e >> 32) as u32);
-            while self.tags[i] != 0 {
+            let mut i = self.home((s >> 32) as u32);
+            while self.slots[i] != 0 {
                 i = (i + 1) & mask;
             }
-            self.tags[i] = t;
-            self.entries[i] = e;
+            self.slots[i] = s;
         }
     }
 }
@@ -424,9 +405,9 @@ impl Context {
         same: impl Fn(&P, &Node) -> bool,
         make: impl FnOnce(P) -> Node,
     ) -> Id {
-        let place = InternTable::key(hash);
+        let tag = InternTable::tag(hash);
         let nodes = &self.nodes;
-        let pos = match self.table.find(place, |id| {
+        let pos = match self.table.find(tag, |id| {
             let data = &nodes[id.index()];
             data.hash == hash && same(&parts, &data.node)
         }) {
@@ -443,7 +424,7 @@ impl Context {
             key,
             degree,
         });
-        self.table.insert_at(pos, place, id);
+        self.table.insert_at(pos, tag, id);
         id
     }
 
