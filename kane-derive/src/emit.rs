@@ -298,6 +298,39 @@ fn matrix_value(r: usize, c: usize, outs: &[TokenStream]) -> TokenStream {
     })
 }
 
+/// One row of `M u' + C u + K q = 0` printed as `M u' = -C u - K q`.
+fn first_order_eq(
+    cx: &mut Context,
+    label: String,
+    (mass, damping, stiffness): (&Vec<Id>, &Vec<Id>, &Vec<Id>),
+    accel: &[Id],
+    speeds: &[Id],
+    coords: &[Id],
+) -> Eq {
+    let lhs: Vec<(Id, Id)> = mass.iter().copied().zip(accel.iter().copied()).collect();
+    let mut rhs: Vec<(Id, Id)> = Vec::new();
+    for (&c, &u) in damping.iter().zip(speeds) {
+        rhs.push((cx.neg(c), u));
+    }
+    for (&k, &q) in stiffness.iter().zip(coords) {
+        rhs.push((cx.neg(k), q));
+    }
+    let z = cx.zero();
+    Eq {
+        label,
+        text: format!(
+            "{} = {}",
+            cx.to_text_linear(&lhs, z),
+            cx.to_text_linear(&rhs, z)
+        ),
+        latex: format!(
+            "{} = {}",
+            cx.to_latex_linear(&lhs, z),
+            cx.to_latex_linear(&rhs, z)
+        ),
+    }
+}
+
 fn doc_block(title: &str, eqs: &[&Eq]) -> TokenStream {
     let mut lines = vec![title.to_string(), String::new(), "```text".to_string()];
     for e in eqs {
@@ -412,64 +445,20 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     let speed_ids: Vec<Id> = forms.speeds.iter().map(|u| cx.sym(*u)).collect();
     let coord_ids: Vec<Id> = forms.coordinates.iter().map(|q| cx.sym(*q)).collect();
     for (r, u) in forms.speeds.iter().enumerate() {
-        let lhs: Vec<(Id, Id)> = forms.mass[r]
-            .iter()
-            .copied()
-            .zip(accel.iter().copied())
-            .collect();
-        let mut rhs: Vec<(Id, Id)> = Vec::new();
-        for (j, &c) in forms.damping[r].iter().enumerate() {
-            rhs.push((cx.neg(c), speed_ids[j]));
-        }
-        for (j, &k) in forms.stiffness[r].iter().enumerate() {
-            rhs.push((cx.neg(k), coord_ids[j]));
-        }
-        let z = cx.zero();
-        eqs.push(Eq {
-            label: format!("first-order {}", name_of(cx, *u)),
-            text: format!(
-                "{} = {}",
-                cx.to_text_linear(&lhs, z),
-                cx.to_text_linear(&rhs, z)
-            ),
-            latex: format!(
-                "{} = {}",
-                cx.to_latex_linear(&lhs, z),
-                cx.to_latex_linear(&rhs, z)
-            ),
-        });
+        let label = format!("first-order {}", name_of(cx, *u));
+        let rows = (&forms.mass[r], &forms.damping[r], &forms.stiffness[r]);
+        eqs.push(first_order_eq(
+            cx, label, rows, &accel, &speed_ids, &coord_ids,
+        ));
     }
     let first_order_end = eqs.len();
     // Before the integrated coordinates are eliminated (the paper's (87)), when any are.
     if !forms.integrated.is_empty() {
         let all_q: Vec<Id> = lin.coordinates.iter().map(|q| cx.sym(*q)).collect();
         for (r, u) in lin.speeds.iter().enumerate() {
-            let lhs: Vec<(Id, Id)> = lin.mass[r]
-                .iter()
-                .copied()
-                .zip(accel.iter().copied())
-                .collect();
-            let mut rhs: Vec<(Id, Id)> = Vec::new();
-            for (j, &c) in lin.damping[r].iter().enumerate() {
-                rhs.push((cx.neg(c), speed_ids[j]));
-            }
-            for (j, &k) in lin.stiffness[r].iter().enumerate() {
-                rhs.push((cx.neg(k), all_q[j]));
-            }
-            let z = cx.zero();
-            eqs.push(Eq {
-                label: format!("first-order {} before elimination", name_of(cx, *u)),
-                text: format!(
-                    "{} = {}",
-                    cx.to_text_linear(&lhs, z),
-                    cx.to_text_linear(&rhs, z)
-                ),
-                latex: format!(
-                    "{} = {}",
-                    cx.to_latex_linear(&lhs, z),
-                    cx.to_latex_linear(&rhs, z)
-                ),
-            });
+            let label = format!("first-order {} before elimination", name_of(cx, *u));
+            let rows = (&lin.mass[r], &lin.damping[r], &lin.stiffness[r]);
+            eqs.push(first_order_eq(cx, label, rows, &accel, &speed_ids, &all_q));
         }
         // The rate relations that were integrated (the paper's (88)).
         for (q, r) in &forms.integrated {
