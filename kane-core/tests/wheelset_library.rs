@@ -302,15 +302,13 @@ fn partial_velocities_and_accelerations_are_eqs_41_42_49_50() {
     assert_eq!(in_b(&mut cx, &w, &acc), ["0", "u5'", "0"], "(50)");
 }
 
-/// Normal contact forces by auxiliary speeds (Kane's method for non-contributing
-/// forces): at the operating point both wheels carry
-/// `N = (W_A - 2 f12 sin(lambda)^2 / r0) / (2 cos(lambda))` along their contact normals
-/// (vertical balance with the spin-creep forces `-+f12 xi_sp` of (54), (59), whose
-/// spin creepages are `-+sin(lambda)/r0` there).
-#[test]
-fn normal_contact_forces_at_the_operating_point() {
-    let mut cx = Context::new();
-    let mut w = wheelset(&mut cx, Contact::Tangency);
+/// Auxiliary speeds of G along the contact normals and the normal forces
+/// `N_L l3` at P and `N_R r3` at Q as constraint forces; returns the two forces.
+fn normal_forces(
+    cx: &mut Context,
+    w: &mut wheelset::Wheelset,
+) -> (kane_core::mechanics::Vector, kane_core::mechanics::Vector) {
+    use kane_core::mechanics::Axis;
     let m = &mut w.model;
     let (g, p, q) = (
         m.lookup_point("G").unwrap(),
@@ -321,15 +319,28 @@ fn normal_contact_forces_at_the_operating_point() {
         m.frames().lookup("l").unwrap(),
         m.frames().lookup("r").unwrap(),
     );
-    let l3 = m.frames().unit(&cx, fl, kane_core::mechanics::Axis::Z);
-    let r3 = m.frames().unit(&cx, fr, kane_core::mechanics::Axis::Z);
-    m.auxiliary_speed(&mut cx, "w_L", g, l3.clone()).unwrap();
-    m.auxiliary_speed(&mut cx, "w_R", g, r3.clone()).unwrap();
+    let l3 = m.frames().unit(cx, fl, Axis::Z);
+    let r3 = m.frames().unit(cx, fr, Axis::Z);
+    m.auxiliary_speed(cx, "w_L", g, l3.clone()).unwrap();
+    m.auxiliary_speed(cx, "w_R", g, r3.clone()).unwrap();
     let (nl, nr) = (cx.parameter("N_L").unwrap(), cx.parameter("N_R").unwrap());
-    let fl_v = l3.scale(&mut cx, nl);
-    let fr_v = r3.scale(&mut cx, nr);
-    m.constraint_force(p, fl_v).unwrap();
-    m.constraint_force(q, fr_v).unwrap();
+    let fl_v = l3.scale(cx, nl);
+    let fr_v = r3.scale(cx, nr);
+    m.constraint_force(p, fl_v.clone()).unwrap();
+    m.constraint_force(q, fr_v.clone()).unwrap();
+    (fl_v, fr_v)
+}
+
+/// Normal contact forces by auxiliary speeds (Kane's method for non-contributing
+/// forces): at the operating point both wheels carry
+/// `N = (W_A - 2 f12 sin(lambda)^2 / r0) / (2 cos(lambda))` along their contact normals
+/// (vertical balance with the spin-creep forces `-+f12 xi_sp` of (54), (59), whose
+/// spin creepages are `-+sin(lambda)/r0` there).
+#[test]
+fn normal_contact_forces_at_the_operating_point() {
+    let mut cx = Context::new();
+    let mut w = wheelset(&mut cx, Contact::Tangency);
+    normal_forces(&mut cx, &mut w);
     let d = w.model.derive(&mut cx).unwrap();
     let eqs = d.auxiliary_equations(&mut cx).unwrap();
     let unknowns = [cx.lookup("N_L").unwrap(), cx.lookup("N_R").unwrap()];
@@ -385,25 +396,12 @@ fn gravitational_stiffnesses_from_the_normal_forces() {
     use kane_core::mechanics::Axis;
     let mut cx = Context::new();
     let mut w = wheelset(&mut cx, Contact::Tangency);
-    let m = &mut w.model;
+    let (fl_v, fr_v) = normal_forces(&mut cx, &mut w);
     let (g, p, q) = (
-        m.lookup_point("G").unwrap(),
-        m.lookup_point("P").unwrap(),
-        m.lookup_point("Q").unwrap(),
+        w.model.lookup_point("G").unwrap(),
+        w.model.lookup_point("P").unwrap(),
+        w.model.lookup_point("Q").unwrap(),
     );
-    let (fl, fr) = (
-        m.frames().lookup("l").unwrap(),
-        m.frames().lookup("r").unwrap(),
-    );
-    let l3 = m.frames().unit(&cx, fl, Axis::Z);
-    let r3 = m.frames().unit(&cx, fr, Axis::Z);
-    m.auxiliary_speed(&mut cx, "w_L", g, l3.clone()).unwrap();
-    m.auxiliary_speed(&mut cx, "w_R", g, r3.clone()).unwrap();
-    let (nl, nr) = (cx.parameter("N_L").unwrap(), cx.parameter("N_R").unwrap());
-    let fl_v = l3.scale(&mut cx, nl);
-    let fr_v = r3.scale(&mut cx, nr);
-    m.constraint_force(p, fl_v.clone()).unwrap();
-    m.constraint_force(q, fr_v.clone()).unwrap();
     let d = w.model.derive(&mut cx).unwrap();
     let aux = d.auxiliary_equations(&mut cx).unwrap();
     let eqs = d.equations(&mut cx).unwrap();
