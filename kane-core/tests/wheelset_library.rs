@@ -393,7 +393,6 @@ fn normal_contact_forces_at_the_operating_point() {
 /// `-a lambda W_A` (erratum 1).
 #[test]
 fn gravitational_stiffnesses_from_the_normal_forces() {
-    use kane_core::mechanics::Axis;
     let mut cx = Context::new();
     let mut w = wheelset(&mut cx, Contact::Tangency);
     let (fl_v, fr_v) = normal_forces(&mut cx, &mut w);
