@@ -1,6 +1,32 @@
 //! Composition across crates: a model in another crate includes the wheelset on the
 //! rails from `models` and adds the suspension, and must equal `models::Wheelset`.
 
+/// A model with the wheelset's parameters, set from `models::Wheelset::paper()`.
+macro_rules! from_paper {
+    ($t:ident, $w:expr) => {{
+        let w = $w;
+        $t {
+            a: w.a,
+            r0: w.r0,
+            lambda: w.lambda,
+            m: w.m,
+            I1: w.I1,
+            I2: w.I2,
+            f11: w.f11,
+            f12: w.f12,
+            f22: w.f22,
+            f33: w.f33,
+            W_A: w.W_A,
+            k_x: w.k_x,
+            c_x: w.c_x,
+            k_y: w.k_y,
+            c_y: w.c_y,
+            k_psi: w.k_psi,
+            c_psi: w.c_psi,
+        }
+    }};
+}
+
 kane::model! {
     /// The wheelset rebuilt outside the models crate.
     model Rebuilt {
@@ -15,25 +41,7 @@ kane::model! {
 #[test]
 fn a_wheelset_included_from_another_crate_is_the_wheelset() {
     let w = models::Wheelset::paper();
-    let r = Rebuilt {
-        a: w.a,
-        r0: w.r0,
-        lambda: w.lambda,
-        m: w.m,
-        I1: w.I1,
-        I2: w.I2,
-        f11: w.f11,
-        f12: w.f12,
-        f22: w.f22,
-        f33: w.f33,
-        W_A: w.W_A,
-        k_x: w.k_x,
-        c_x: w.c_x,
-        k_y: w.k_y,
-        c_y: w.c_y,
-        k_psi: w.k_psi,
-        c_psi: w.c_psi,
-    };
+    let r = from_paper!(Rebuilt, w);
     for v in [20.0, 46.0] {
         assert_eq!(r.state_matrix(v).unwrap(), w.state_matrix(v).unwrap());
     }
@@ -52,24 +60,6 @@ kane::model! {
 #[test]
 fn nested_includes_resolve_across_crates() {
     let w = models::Wheelset::paper();
-    let n = Nested {
-        a: w.a,
-        r0: w.r0,
-        lambda: w.lambda,
-        m: w.m,
-        I1: w.I1,
-        I2: w.I2,
-        f11: w.f11,
-        f12: w.f12,
-        f22: w.f22,
-        f33: w.f33,
-        W_A: w.W_A,
-        k_x: w.k_x,
-        c_x: w.c_x,
-        k_y: w.k_y,
-        c_y: w.c_y,
-        k_psi: w.k_psi,
-        c_psi: w.c_psi,
-    };
+    let n = from_paper!(Nested, w);
     assert_eq!(n.state_matrix(30.0).unwrap(), w.state_matrix(30.0).unwrap());
 }
