@@ -475,9 +475,20 @@ impl Lowered {
                              symbols, e.g. `states: 1 [q, u]`)",
                         ));
                     }
+                    let gname = g.name.to_string();
+                    // A shared name of a model included twice (the conicity of both
+                    // wheelsets) arrives again in the same group: it is there already.
+                    let shared_group: Vec<Symbol> =
+                        match self.small_groups.iter().find(|x| x.0 == gname) {
+                            Some(x) if self.including > 0 && x.1 == g.order => x.2.clone(),
+                            _ => Vec::new(),
+                        };
                     let mut syms = Vec::with_capacity(g.symbols.len());
                     for s in &g.symbols {
                         let sym = self.small_symbol(s)?;
+                        if shared_group.contains(&sym) {
+                            continue;
+                        }
                         if all.contains(&sym) {
                             return Err(err(
                                 s,
@@ -489,6 +500,9 @@ impl Lowered {
                         all.push(sym);
                         syms.push(sym);
                     }
+                    if syms.is_empty() && !g.symbols.is_empty() && !shared_group.is_empty() {
+                        continue;
+                    }
                     if syms.is_empty() {
                         return Err(err(
                             &g.name,
@@ -498,7 +512,6 @@ impl Lowered {
                             ),
                         ));
                     }
-                    let gname = g.name.to_string();
                     match self.small_groups.iter_mut().find(|x| x.0 == gname) {
                         Some(x) if x.1 != g.order => {
                             return Err(syn::Error::new(

@@ -1,0 +1,130 @@
+//! A bogie: two Tu (2020) wheelsets and a rigid frame, declared by including the
+//! wheelset on its rails ([`WheelsetOnRails`](crate::wheelset::WheelsetOnRails)) twice
+//! through the macro's composition, with no copy of its bodies, frames, constraints or
+//! creep forces.
+//!
+//! # The model
+//!
+//! A rigid bogie frame (mass `m_f = 2615 kg`, yaw inertia `I_f = 3067 kg m^2`) runs on
+//! tangent track at constant speed V, with lateral displacement `y_f` and yaw `psi_f`.
+//! Two wheelsets, each the flagship Tu (2020) wheelset with the paper's section 5
+//! parameters and the same contact, creep and small-quantity model, sit at
+//! longitudinal positions `+l` (leading, prefix `lead_`) and `-l` (trailing, prefix
+//! `trail_`) from the frame centre, `l = 1.28 m`. The paper's suspension of each
+//! wheelset (lateral `2 k_y`, `2 c_y`; longitudinal `k_x`, `c_x` at `+-b`, giving
+//! `k_psi = 2 b^2 k_x`, `c_psi = 2 b^2 c_x`) now acts between that wheelset and the
+//! frame: relative lateral displacement `y_w - (y_f +- l psi_f)` and relative yaw
+//! `psi_w - psi_f`, with the matching relative velocities. A secondary suspension joins
+//! the frame to a car body that moves at constant V on the track centreline: lateral
+//! `k_sy = 3.2e5 N/m`, `c_sy = 6.4e4 N s/m`; yaw `k_spsi = 3.2e5 N m/rad`,
+//! `c_spsi = 0`. Six degrees of freedom (y, psi of each wheelset; `y_f`, `psi_f`),
+//! twelve states.
+//!
+//! # How it is declared
+//!
+//! The frame is a body turned by `psi_f` about the track normal, its centre at
+//! `V t` along the track and `y_f` across it. Each primary suspension force acts on the
+//! wheelset centre and, reversed, on the frame's material point above that wheelset
+//! (`+-l` along the frame's first axis), so the frame's yaw moment `+-l` times the
+//! lateral force comes out of Kane's partial velocities, not from a written moment.
+//! The yaw spring and damper act between the wheelset and the frame as a pair of
+//! torques. The frame's roll and pitch inertia do not enter (it only yaws), so they
+//! are declared as zero.
+
+kane::model! {
+    /// The bogie of the module docs: two [`WheelsetOnRails`](crate::WheelsetOnRails)
+    /// copies (`lead_`, `trail_`) sharing their wheel, rail and creep parameters, a yawing
+    /// frame, the primary suspension between each wheelset and the frame and a
+    /// secondary suspension to a car body moving at V on the centreline.
+    pub model Bogie {
+        include crate::wheelset::WheelsetOnRails as lead {
+            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A
+        };
+        include crate::wheelset::WheelsetOnRails as trail {
+            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A
+        };
+        parameters {
+            /// Lateral primary stiffness (each side of each wheelset).
+            k_y: "N/m",
+            /// Lateral primary damping (each side of each wheelset).
+            c_y: "N s/m",
+            /// Yaw primary stiffness of each wheelset, 2 b^2 k_x.
+            k_psi: "N m/rad",
+            /// Yaw primary damping of each wheelset, 2 b^2 c_x.
+            c_psi: "N m s/rad",
+            /// Bogie frame mass.
+            m_f: "kg",
+            /// Bogie frame yaw moment of inertia.
+            I_f: "kg m^2",
+            /// Half the wheelbase: the wheelsets sit at +l and -l from the frame centre.
+            l: "m",
+            /// Secondary lateral stiffness, frame to car body.
+            k_sy: "N/m",
+            /// Secondary lateral damping, frame to car body.
+            c_sy: "N s/m",
+            /// Secondary yaw stiffness, frame to car body.
+            k_spsi: "N m/rad",
+            /// Secondary yaw damping, frame to car body.
+            c_spsi: "N m s/rad",
+        }
+        time t;
+        coordinates { y_f, psi_f }
+        speeds { v_f, w_f }
+        rate(y_f) = v_f;
+        rate(psi_f) = w_f;
+        frame F = N.rotate(z, psi_f);
+        point G_f = O + V*t*N.x + y_f*N.y;
+        point S_lead on F = G_f + l*F.x;
+        point S_trail on F = G_f - l*F.x;
+        body frame { frame: F, center: G_f, mass: m_f, inertia: principal(F, 0, 0, I_f) }
+
+        let lat_lead = 2*k_y*(lead_y - y_f - l*psi_f) + 2*c_y*(lead_u5 - v_f - l*w_f);
+        let lat_trail = 2*k_y*(trail_y - y_f + l*psi_f) + 2*c_y*(trail_u5 - v_f + l*w_f);
+        force(lead_G) = -lat_lead*N.y;
+        force(S_lead) = lat_lead*N.y;
+        force(trail_G) = -lat_trail*N.y;
+        force(S_trail) = lat_trail*N.y;
+        let yaw_lead = k_psi*(lead_psi - psi_f) + c_psi*(lead_u3 - w_f);
+        let yaw_trail = k_psi*(trail_psi - psi_f) + c_psi*(trail_u3 - w_f);
+        torque(lead_D) = -yaw_lead*N.z;
+        torque(trail_D) = -yaw_trail*N.z;
+        torque(F) = (yaw_lead + yaw_trail)*N.z;
+
+        force(G_f) = -(k_sy*y_f + c_sy*v_f)*N.y;
+        torque(F) = -(k_spsi*psi_f + c_spsi*w_f)*N.z;
+        independent { v_f, w_f }
+        small { states: 1 [y_f, psi_f, v_f, w_f] }
+    }
+}
+
+impl Bogie {
+    /// The bogie of the module docs: the wheelsets at the paper's section 5 parameters,
+    /// the frame and the secondary suspension of the bogie issue.
+    pub fn paper() -> Self {
+        let w = crate::Wheelset::paper();
+        Bogie {
+            a: w.a,
+            r0: w.r0,
+            lambda: w.lambda,
+            m: w.m,
+            I1: w.I1,
+            I2: w.I2,
+            f11: w.f11,
+            f12: w.f12,
+            f22: w.f22,
+            f33: w.f33,
+            W_A: w.W_A,
+            k_y: w.k_y,
+            c_y: w.c_y,
+            k_psi: w.k_psi,
+            c_psi: w.c_psi,
+            m_f: 2615.0,
+            I_f: 3067.0,
+            l: 1.28,
+            k_sy: 3.2e5,
+            c_sy: 6.4e4,
+            k_spsi: 3.2e5,
+            c_spsi: 0.0,
+        }
+    }
+}
