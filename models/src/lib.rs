@@ -4,6 +4,7 @@
 #![forbid(unsafe_code)]
 
 pub mod bogie;
+pub mod onset;
 pub mod reference;
 pub mod wheelset;
 

@@ -1,0 +1,147 @@
+//! The bogie (two included wheelsets and a yawing frame): its second-order matrices
+//! pinned by snapshots, its critical speed by both analysis routes with the mode at
+//! onset, and checks against the single wheelset that can fail.
+
+use kane::LinearModel;
+use kane::core::analysis::Complex;
+use kane::__private::nalgebra::SMatrix;
+use models::onset::onset_mode;
+use models::{Bogie, Wheelset};
+
+fn eq(label: &str) -> &'static str {
+    Bogie::EQUATIONS
+        .iter()
+        .find(|e| e.label == label)
+        .unwrap_or_else(|| panic!("no equation labelled {label}"))
+        .text
+}
+
+#[test]
+fn bogie_mass_matrix() {
+    insta::assert_snapshot!("bogie_M", eq("matrix M"));
+}
+
+#[test]
+fn bogie_damping_matrix() {
+    insta::assert_snapshot!("bogie_C", eq("matrix C"));
+}
+
+#[test]
+fn bogie_stiffness_matrix() {
+    insta::assert_snapshot!("bogie_K", eq("matrix K"));
+}
+
+/// Second-order coordinates of the bogie, in the order of its M, C, K.
+const COORDS: [&str; 6] = ["lead_psi", "lead_y", "trail_psi", "trail_y", "y_f", "psi_f"];
+
+#[test]
+fn the_matrices_are_in_the_order_of_the_second_order_coordinates() {
+    for (i, c) in COORDS.iter().enumerate() {
+        let row = eq(&format!("second-order {c}"));
+        assert!(row.contains(&format!("*{c}''")), "row {i}: {row}");
+    }
+}
+
+/// The bogie with the frame held: frame rows and columns removed, its M, C, K are two
+/// copies of the wheelset's on the diagonal and nothing couples them.
+#[test]
+fn without_the_frame_the_bogie_is_two_wheelsets() {
+    let b = Bogie::paper();
+    let w = Wheelset::paper();
+    for v in [12.0, 46.7, 90.0] {
+        let pairs = [
+            (b.mass_matrix(v), w.mass_matrix(v)),
+            (b.damping_matrix(v), w.damping_matrix(v)),
+            (b.stiffness_matrix(v), w.stiffness_matrix(v)),
+        ];
+        for (big, one) in pairs {
+            for i in 0..4 {
+                for j in 0..4 {
+                    let (wi, wj) = (i / 2, j / 2);
+                    let expected = if wi == wj { one[(i % 2, j % 2)] } else { 0.0 };
+                    let got = big[(i, j)];
+                    assert!(
+                        (got - expected).abs() <= 1e-12 * (1.0 + expected.abs()),
+                        "v = {v}, ({i}, {j}): bogie {got}, wheelset {expected}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// A frame held by a very stiff secondary suspension and very heavy: each wheelset
+/// sees a fixed frame, so the bogie hunts where the single wheelset does.
+#[test]
+fn a_fixed_frame_gives_the_wheelset_critical_speed() {
+    let w = Wheelset::paper().critical_speed(5.0, 150.0).unwrap();
+    let mut b = Bogie::paper();
+    b.k_sy = 1e13;
+    b.k_spsi = 1e13;
+    b.m_f = 1e9;
+    b.I_f = 1e9;
+    let c = b.critical_speed(5.0, 150.0).unwrap();
+    assert!(
+        (c.speed - w.speed).abs() < 1e-4 * w.speed,
+        "bogie {} km/h, wheelset {} km/h",
+        c.speed * 3.6,
+        w.speed * 3.6
+    );
+    assert!((c.frequency_hz - w.frequency_hz).abs() < 1e-3 * w.frequency_hz);
+    // The free bogie is not that: the frame's freedom matters.
+    let free = Bogie::paper().critical_speed(5.0, 150.0).unwrap();
+    assert!((free.speed - w.speed).abs() > 0.1 * w.speed);
+}
+
+#[test]
+fn critical_speed_by_both_routes() {
+    let b = Bogie::paper();
+    let eig = b.critical_speed(5.0, 150.0).unwrap();
+    let routh = b.critical_speed_routh(5.0, 150.0).unwrap();
+    assert!(
+        (eig.speed - routh.speed).abs() < 1e-7 * eig.speed,
+        "eigenvalues {} m/s, Routh {} m/s",
+        eig.speed,
+        routh.speed
+    );
+    assert!(eig.frequency_hz > 0.0, "a Hopf crossing (hunting), not a divergence");
+    // Below it every mode decays; just above, one pair grows.
+    let growth = |v: f64| {
+        b.modes(v)
+            .unwrap()
+            .iter()
+            .map(|m| m.eigenvalue.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    assert!(growth(0.99 * eig.speed) < 0.0);
+    assert!(growth(1.01 * eig.speed) > 0.0);
+}
+
+/// The mode at onset, from the state matrix's eigenvector, satisfies the second-order
+/// equations (lambda^2 M + lambda C + K) x = 0 built from the separately generated
+/// M, C, K: an independent route to the same mode.
+#[test]
+fn the_mode_at_onset_solves_the_second_order_equations() {
+    let b = Bogie::paper();
+    let crossing = b.critical_speed(5.0, 150.0).unwrap();
+    let mode = onset_mode(&b, &crossing, &COORDS).unwrap();
+    let x = kane::__private::nalgebra::SVector::<Complex<f64>, 6>::from_iterator(mode.iter().map(|c| c.amplitude));
+    let lam = crossing.eigenvalue;
+    let v = crossing.speed;
+    let cplx = |m: SMatrix<f64, 6, 6>| m.map(|e| Complex::new(e, 0.0));
+    let d = cplx(b.mass_matrix(v)) * (lam * lam)
+        + cplx(b.damping_matrix(v)) * lam
+        + cplx(b.stiffness_matrix(v));
+    let residual = (&d * &x).norm() / (d.norm() * x.norm());
+    assert!(residual < 1e-8, "relative residual {residual}");
+    let top = mode.iter().map(|c| c.magnitude()).fold(0.0, f64::max);
+    assert!((top - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn onset_mode_names_an_unknown_state() {
+    let b = Bogie::paper();
+    let crossing = b.critical_speed(5.0, 150.0).unwrap();
+    let e = onset_mode(&b, &crossing, &["lead_z"]).unwrap_err();
+    assert!(e.to_string().contains("`lead_z` is not a state"), "{e}");
+}
