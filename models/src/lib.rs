@@ -1,11 +1,21 @@
 //! Models built with kane: the flagship Tu (2020) wheelset ([`wheelset`]) and a bogie
-//! of two of them ([`bogie`]), declared with `kane::model!`.
+//! of two of them ([`bogie`]), declared with `kane::model!`, with the transcribed
+//! printed equations ([`reference`]) and the errata found in them ([`errata`]); the
+//! analysis around them: parameter sweeps of the critical speed ([`sweep`]), the
+//! paper's Figures 5-7 and the bogie sweeps ([`figures`]), the section 5 claims
+//! checked on them ([`claims`]), the mode at onset ([`onset`]) and SVG plots
+//! ([`plot`]). The main job is `cargo run --release -p models --bin wheelset`.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
 pub mod bogie;
+pub mod claims;
+pub mod errata;
+pub mod figures;
 pub mod onset;
+pub mod plot;
 pub mod reference;
+pub mod sweep;
 pub mod wheelset;
 
 pub use bogie::Bogie;

@@ -2,8 +2,8 @@
 //! critical root, at the critical speed, on chosen states.
 
 use kane::LinearModel;
-use kane::core::analysis::{AnalysisError, Crossing, mode_shape};
 use kane::core::analysis::Complex;
+use kane::core::analysis::{AnalysisError, Crossing, mode_shape};
 
 /// One state's part in the mode at onset.
 #[derive(Clone, Copy, Debug)]
@@ -41,9 +41,15 @@ pub fn onset_mode<M: LinearModel>(
     let names = model.state_names();
     let mut index = Vec::with_capacity(states.len());
     for s in states {
-        let i = names.iter().position(|n| n == s).ok_or_else(|| AnalysisError::InvalidOption {
-            what: format!("`{s}` is not a state of the model (states: {})", names.join(", ")),
-        })?;
+        let i = names
+            .iter()
+            .position(|n| n == s)
+            .ok_or_else(|| AnalysisError::InvalidOption {
+                what: format!(
+                    "`{s}` is not a state of the model (states: {})",
+                    names.join(", ")
+                ),
+            })?;
         index.push(i);
     }
     let a = model.state_matrix_dyn(crossing.speed)?;
@@ -56,7 +62,10 @@ pub fn onset_mode<M: LinearModel>(
     }
     if pivot.norm() == 0.0 {
         return Err(AnalysisError::InvalidOption {
-            what: format!("the mode at onset does not move any of {}", states.join(", ")),
+            what: format!(
+                "the mode at onset does not move any of {}",
+                states.join(", ")
+            ),
         });
     }
     Ok(states

@@ -2,9 +2,9 @@
 //! pinned by snapshots, its critical speed by both analysis routes with the mode at
 //! onset, and checks against the single wheelset that can fail.
 
+use kane::__private::nalgebra::SMatrix;
 use kane::LinearModel;
 use kane::core::analysis::Complex;
-use kane::__private::nalgebra::SMatrix;
 use models::onset::onset_mode;
 use models::{Bogie, Wheelset};
 
@@ -104,7 +104,10 @@ fn critical_speed_by_both_routes() {
         eig.speed,
         routh.speed
     );
-    assert!(eig.frequency_hz > 0.0, "a Hopf crossing (hunting), not a divergence");
+    assert!(
+        eig.frequency_hz > 0.0,
+        "a Hopf crossing (hunting), not a divergence"
+    );
     // Below it every mode decays; just above, one pair grows.
     let growth = |v: f64| {
         b.modes(v)
@@ -125,14 +128,16 @@ fn the_mode_at_onset_solves_the_second_order_equations() {
     let b = Bogie::paper();
     let crossing = b.critical_speed(5.0, 150.0).unwrap();
     let mode = onset_mode(&b, &crossing, &COORDS).unwrap();
-    let x = kane::__private::nalgebra::SVector::<Complex<f64>, 6>::from_iterator(mode.iter().map(|c| c.amplitude));
+    let x = kane::__private::nalgebra::SVector::<Complex<f64>, 6>::from_iterator(
+        mode.iter().map(|c| c.amplitude),
+    );
     let lam = crossing.eigenvalue;
     let v = crossing.speed;
     let cplx = |m: SMatrix<f64, 6, 6>| m.map(|e| Complex::new(e, 0.0));
     let d = cplx(b.mass_matrix(v)) * (lam * lam)
         + cplx(b.damping_matrix(v)) * lam
         + cplx(b.stiffness_matrix(v));
-    let residual = (&d * &x).norm() / (d.norm() * x.norm());
+    let residual = (d * x).norm() / (d.norm() * x.norm());
     assert!(residual < 1e-8, "relative residual {residual}");
     let top = mode.iter().map(|c| c.magnitude()).fold(0.0, f64::max);
     assert!((top - 1.0).abs() < 1e-12);
