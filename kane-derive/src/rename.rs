@@ -1,34 +1,153 @@
 //! Composition: the statements of an included model, with every name it declares
 //! prefixed (`y` becomes `lead_y`) except the names it shares with the including
-//! model, the Newtonian frame `N` and the origin `O`.
+//! model, the Newtonian frame `N` and the origin `O`; and what an included model
+//! declares, for the checks of `include` in [`lower`](crate::lower).
 
 use crate::ast::{IncludeDecl, Item, Target};
+use proc_macro2::{Span, TokenStream};
 use std::collections::BTreeSet;
 use syn::visit_mut::VisitMut;
 use syn::{Expr, Ident};
 
 /// The names a list of statements declares.
 fn declared(items: &[Item]) -> BTreeSet<String> {
-    let mut out = BTreeSet::new();
+    declarations(items).into_iter().map(|d| d.name).collect()
+}
+
+/// A name an included model declares.
+pub struct Declaration {
+    /// The name, as the included model writes it.
+    pub name: String,
+    /// Its kind, as the including model's namespace names kinds (`"parameter"`,
+    /// `"frame"`, ...; `"body"` for bodies and particles, which have their own).
+    pub kind: &'static str,
+    /// The unit of a parameter or the speed parameter, as written.
+    pub unit: Option<String>,
+}
+
+/// The names a list of statements declares, in order, with their kinds.
+pub fn declarations(items: &[Item]) -> Vec<Declaration> {
+    let mut out = Vec::new();
+    let mut push = |name: &Ident, kind, unit: Option<&syn::LitStr>| {
+        out.push(Declaration {
+            name: name.to_string(),
+            kind,
+            unit: unit.map(syn::LitStr::value),
+        });
+    };
     for item in items {
         match item {
-            Item::Parameters(list) | Item::Coordinates(list) | Item::Speeds(list) => {
-                out.extend(list.iter().map(|n| n.name.to_string()));
-            }
-            Item::Speed(n) => {
-                out.insert(n.name.to_string());
-            }
-            Item::Frame { name, .. }
-            | Item::Point { name, .. }
-            | Item::Let { name, .. }
-            | Item::Body { name, .. }
-            | Item::Particle { name, .. } => {
-                out.insert(name.to_string());
-            }
+            Item::Parameters(list) => list
+                .iter()
+                .for_each(|n| push(&n.name, "parameter", n.unit.as_ref())),
+            Item::Coordinates(list) => list.iter().for_each(|n| push(&n.name, "coordinate", None)),
+            Item::Speeds(list) => list.iter().for_each(|n| push(&n.name, "speed", None)),
+            Item::Speed(n) => push(&n.name, "speed parameter", n.unit.as_ref()),
+            Item::Time(t) => push(t, "time", None),
+            Item::Frame { name, .. } => push(name, "frame", None),
+            Item::Point { name, .. } => push(name, "point", None),
+            Item::Let { name, .. } => push(name, "`let` quantity", None),
+            Item::Body { name, .. } | Item::Particle { name, .. } => push(name, "body", None),
             _ => {}
         }
     }
     out
+}
+
+/// The statements of an included model with its own includes lowered in place
+/// (renamed for them, their shared parameters, time and speed parameter declared
+/// once), so that a prefix given to the model applies to everything it brings. The
+/// included model compiled on its own, so its includes passed their checks there.
+/// `span` is where errors go (the including model's `include`).
+pub fn flatten(
+    items: Vec<Item>,
+    withs: &[(Ident, TokenStream)],
+    span: Span,
+    depth: usize,
+) -> syn::Result<Vec<Item>> {
+    if depth > 8 {
+        return Err(syn::Error::new(
+            span,
+            "models include each other more than 8 levels deep: is an include cyclic?",
+        ));
+    }
+    let newtonian = newtonian(&items);
+    let mut out: Vec<Item> = Vec::with_capacity(items.len());
+    for item in items {
+        let Item::Include(inc) = item else {
+            out.push(item);
+            continue;
+        };
+        let Some(name) = inc.path.segments.last().map(|s| &s.ident) else {
+            return Err(syn::Error::new(span, "expected the path of a model"));
+        };
+        let Some((_, body)) = withs.iter().find(|(n, _)| n == name) else {
+            return Err(crate::lower::internal(
+                span,
+                "the declaration of a model included by an included model was not replayed",
+            ));
+        };
+        let crate::parse::Items(inner) =
+            syn::parse2(body.clone()).map_err(|e| syn::Error::new(span, e.to_string()))?;
+        let inner = rename(flatten(inner, withs, span, depth + 1)?, &inc, &newtonian);
+        let have = declared(&out);
+        let has = |f: fn(&Item) -> bool| out.iter().any(f);
+        let (speed, time) = (
+            has(|i| matches!(i, Item::Speed(_))),
+            has(|i| matches!(i, Item::Time(_))),
+        );
+        for it in inner {
+            match it {
+                Item::Parameters(list) => {
+                    let list: Vec<_> = list
+                        .into_iter()
+                        .filter(|n| !have.contains(&n.name.to_string()))
+                        .collect();
+                    if !list.is_empty() {
+                        out.push(Item::Parameters(list));
+                    }
+                }
+                Item::Speed(_) if speed => {}
+                Item::Time(_) if time => {}
+                other => out.push(other),
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The name of the Newtonian frame of a list of statements (`N` unless declared).
+fn newtonian(items: &[Item]) -> String {
+    items
+        .iter()
+        .find_map(|i| match i {
+            Item::Newtonian(n) => Some(n.to_string()),
+            _ => None,
+        })
+        .unwrap_or_else(|| "N".to_string())
+}
+
+/// The names of the included model's (flattened) statements that `inc` prefixes:
+/// all it declares but the shared names, `N`, `O`, `t` and the speed parameter; none
+/// without a prefix.
+pub fn prefixed(items: &[Item], inc: &IncludeDecl) -> BTreeSet<String> {
+    if inc.alias.is_none() {
+        return BTreeSet::new();
+    }
+    let mut local = declared(items);
+    for s in &inc.shared {
+        local.remove(&s.to_string());
+    }
+    for s in ["N", "O", "t"] {
+        local.remove(s);
+    }
+    // The speed parameter is the including model's too.
+    for item in items {
+        if let Item::Speed(n) = item {
+            local.remove(&n.name.to_string());
+        }
+    }
+    local
 }
 
 /// Renames the declared, not shared names of an included model.
@@ -85,54 +204,41 @@ impl VisitMut for Renamer {
 }
 
 /// The included model's statements, renamed for `inc`. `shared` names stay as they
-/// are; `N`, `O` and `t` are always shared.
-pub fn rename(items: Vec<Item>, inc: &IncludeDecl) -> Vec<Item> {
+/// are; `O` and `t` are always shared; its Newtonian frame is the frame of `at F`, or
+/// else the including model's, named `newtonian`.
+pub fn rename(items: Vec<Item>, inc: &IncludeDecl, newtonian: &str) -> Vec<Item> {
     let mut mapped = Vec::new();
-    if let Some((frame, point)) = &inc.attach {
-        mapped.push(("N".to_string(), frame.clone()));
-        if let Some(p) = point {
-            mapped.push(("O".to_string(), p.clone()));
+    let sub_newtonian = self::newtonian(&items);
+    match &inc.attach {
+        Some((frame, point)) => {
+            mapped.push((sub_newtonian, frame.clone()));
+            if let Some(p) = point {
+                mapped.push(("O".to_string(), p.clone()));
+            }
         }
+        None if sub_newtonian != newtonian => {
+            mapped.push((sub_newtonian, Ident::new(newtonian, Span::call_site())));
+        }
+        None => {}
     }
-    let Some(alias) = &inc.alias else {
-        // No prefix: the statements as they are (attached if asked), without the
-        // including model's choices.
-        let mut r = Renamer {
-            prefix: String::new(),
-            local: BTreeSet::new(),
-            mapped,
-        };
-        let none = Ident::new("_", proc_macro2::Span::call_site());
-        return items
-            .into_iter()
-            .filter_map(|item| rename_item(&mut r, item, &none, false))
-            .collect();
+    let local = prefixed(&items, inc);
+    let (prefix, label) = match &inc.alias {
+        Some(alias) => (format!("{alias}_"), Some(alias.to_string())),
+        None => (String::new(), None),
     };
-    let mut local = declared(&items);
-    for s in &inc.shared {
-        local.remove(&s.to_string());
-    }
-    for s in ["N", "O", "t"] {
-        local.remove(s);
-    }
-    // The speed parameter is the including model's too.
-    for item in &items {
-        if let Item::Speed(n) = item {
-            local.remove(&n.name.to_string());
-        }
-    }
     let mut r = Renamer {
-        prefix: format!("{alias}_"),
+        prefix,
         local,
         mapped,
     };
     items
         .into_iter()
-        .filter_map(|item| rename_item(&mut r, item, alias, true))
+        .filter_map(|item| rename_item(&mut r, item, label.as_deref()))
         .collect()
 }
 
-fn rename_item(r: &mut Renamer, item: Item, alias: &Ident, label: bool) -> Option<Item> {
+/// One statement renamed; constraint labels get `alias: ` in front.
+fn rename_item(r: &mut Renamer, item: Item, alias: Option<&str>) -> Option<Item> {
     Some(match item {
         Item::Parameters(mut list) => {
             list.iter_mut().for_each(|n| r.ident(&mut n.name));
@@ -208,7 +314,7 @@ fn rename_item(r: &mut Renamer, item: Item, alias: &Ident, label: bool) -> Optio
             Item::Particle { name, fields }
         }
         Item::Constraint(mut c) => {
-            if label {
+            if let Some(alias) = alias {
                 c.label = format!("{alias}: {}", c.label);
             }
             r.expr(&mut c.lhs);
