@@ -1,0 +1,25 @@
+// A shared name the sub-model does not declare.
+kane::model! {
+    model TwoBobs {
+        include crate::parts::Bob as left { g, len };
+        include crate::parts::Bob as right { g, l };
+    }
+}
+
+mod parts {
+    kane::model! {
+        pub model Bob {
+            parameters { m: "kg", l: "m", g: "m/s^2" }
+            coordinates { q }
+            speeds { u }
+            rate(q) = u;
+            frame A = N.rotate(z, q);
+            point P = O - l*A.y;
+            particle bob { point: P, mass: m }
+            force(P) = -m*g*N.y;
+            small { states: 1 [q, u] }
+        }
+    }
+}
+
+fn main() {}
