@@ -48,16 +48,37 @@
 //!
 //! `include path::Model as prefix { shared, names };` lowers the statements of another
 //! declared model here, with every name it declares (symbols, frames, points, `let`s,
-//! bodies) prefixed by `prefix_` except the listed shared names, `N`, `O`, `t` and the
-//! speed parameter; its constraints, independent speeds and small groups (merged by
-//! group name) come along; its `emit` does not. Without `as`, every name is shared
-//! (`Wheelset` is `WheelsetOnRails` plus the suspension this way). Shared parameters
-//! the including model already declares are not declared again. A model included twice
-//! under two prefixes gives two copies (the bogie's two wheelsets). `at F, P` attaches
-//! the sub-model: its Newtonian frame `N` and origin `O` stand for the frame `F` and
-//! point `P` here (a pendulum hung from a cart point). Declared `vel(..)` and
-//! `ang_vel(..)` remain velocities in the Newtonian frame, so attach to a moving frame
-//! only sub-models whose speeds come from rates and positions.
+//! bodies, and what its own includes brought) prefixed by `prefix_` except the listed
+//! shared names, `N`, `O`, `t` and the speed parameter; its constraints, independent
+//! speeds and small groups (merged by group name) come along; its `emit` does not.
+//! Without `as`, every name is shared (`Wheelset` is `WheelsetOnRails` plus the
+//! suspension this way). A model included twice under two prefixes gives two copies
+//! (the bogie's two wheelsets). `at F, P` attaches the sub-model: its Newtonian frame
+//! and origin `O` stand for the frame `F` and point `P` here (a pendulum hung from a
+//! cart point); without `at`, its Newtonian frame is this model's. Declared `vel(..)`
+//! and `ang_vel(..)` remain velocities in the Newtonian frame, so attach to a moving
+//! frame only sub-models whose speeds come from rates and positions.
+//!
+//! Names are merged only where the include says so. Each rule is a compile error
+//! spanned on the include's own tokens (never in the sub-model, which may live in
+//! another crate):
+//!
+//! - each `as prefix` is used once per model (two includes under one prefix would
+//!   declare the same names; the error, on the second prefix, names the first);
+//! - `at F, P` names a frame and a point declared before the `include`;
+//! - a shared name in braces is one the sub-model declares;
+//! - a listed shared parameter that this model (or an earlier include) already
+//!   declares is that parameter, if the units agree (a parameter without a unit agrees
+//!   with any): `include crate::parts::Bob as lead { g, l }; include crate::parts::Bob
+//!   as trail { g, l };` has one `g` and one `l`; any other listed name must be new;
+//! - a prefixed name must be new here (a model that declares `left_m` cannot include
+//!   `Bob as left`: choose another prefix);
+//! - an include without a prefix adds names and merges none: two sub-models that both
+//!   declare `m` (a wheelset mass, a frame mass) are an error, not one parameter;
+//!   include one with a prefix, and list `m` in braces if it is one quantity;
+//! - the time `t` and the speed parameter are always shared: an included speed
+//!   parameter must have this model's name and unit; this model may declare `time t;`
+//!   or `speed V;` again after an include that did.
 //!
 //! How it works across crates: a proc macro cannot read another invocation's tokens, so
 //! every model also defines `__kane_model_Name!`, which replays its declaration (an
