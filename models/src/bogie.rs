@@ -29,14 +29,17 @@
 //! lateral force comes out of Kane's partial velocities, not from a written moment.
 //! The yaw spring and damper act between the wheelset and the frame as a pair of
 //! torques. The frame's roll and pitch inertia do not enter (it only yaws), so they
-//! are declared as zero.
+//! are declared as zero. [`BogieFrame`] holds all of this but the secondary suspension,
+//! so that a vehicle model can join two of them to a car body; [`Bogie`] adds the
+//! secondary suspension to a car body fixed on the centreline.
 
 kane::model! {
-    /// The bogie of the module docs: two [`WheelsetOnRails`](crate::WheelsetOnRails)
-    /// copies (`lead_`, `trail_`) sharing their wheel, rail and creep parameters, a yawing
-    /// frame, the primary suspension between each wheelset and the frame and a
-    /// secondary suspension to a car body moving at V on the centreline.
-    pub model Bogie {
+    /// The bogie of the module docs without its secondary suspension: two
+    /// [`WheelsetOnRails`](crate::WheelsetOnRails) copies (`lead_`, `trail_`) sharing
+    /// their wheel, rail and creep parameters, a yawing frame, and the primary
+    /// suspension between each wheelset and the frame. [`Bogie`] and vehicle models
+    /// include it.
+    pub model BogieFrame {
         include crate::wheelset::WheelsetOnRails as lead {
             a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A
         };
@@ -58,14 +61,6 @@ kane::model! {
             I_f: "kg m^2",
             /// Half the wheelbase: the wheelsets sit at +l and -l from the frame centre.
             l: "m",
-            /// Secondary lateral stiffness, frame to car body.
-            k_sy: "N/m",
-            /// Secondary lateral damping, frame to car body.
-            c_sy: "N s/m",
-            /// Secondary yaw stiffness, frame to car body.
-            k_spsi: "N m/rad",
-            /// Secondary yaw damping, frame to car body.
-            c_spsi: "N m s/rad",
         }
         time t;
         coordinates { y_f, psi_f }
@@ -89,11 +84,28 @@ kane::model! {
         torque(lead_D) = -yaw_lead*N.z;
         torque(trail_D) = -yaw_trail*N.z;
         torque(F) = (yaw_lead + yaw_trail)*N.z;
-
-        force(G_f) = -(k_sy*y_f + c_sy*v_f)*N.y;
-        torque(F) = -(k_spsi*psi_f + c_spsi*w_f)*N.z;
         independent { v_f, w_f }
         small { states: 1 [y_f, psi_f, v_f, w_f] }
+    }
+}
+
+kane::model! {
+    /// The bogie of the module docs: [`BogieFrame`] plus the secondary suspension to a
+    /// car body moving at V on the track centreline.
+    pub model Bogie {
+        include crate::bogie::BogieFrame;
+        parameters {
+            /// Secondary lateral stiffness, frame to car body.
+            k_sy: "N/m",
+            /// Secondary lateral damping, frame to car body.
+            c_sy: "N s/m",
+            /// Secondary yaw stiffness, frame to car body.
+            k_spsi: "N m/rad",
+            /// Secondary yaw damping, frame to car body.
+            c_spsi: "N m s/rad",
+        }
+        force(G_f) = -(k_sy*y_f + c_sy*v_f)*N.y;
+        torque(F) = -(k_spsi*psi_f + c_spsi*w_f)*N.z;
     }
 }
 

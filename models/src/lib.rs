@@ -18,6 +18,6 @@ pub mod reference;
 pub mod sweep;
 pub mod wheelset;
 
-pub use bogie::Bogie;
+pub use bogie::{Bogie, BogieFrame};
 pub use reference::{CorrectedEq93, GargDukkipatiEq97, GargDukkipatiEq97Reported, PrintedEq93};
 pub use wheelset::{Wheelset, WheelsetLiteral, WheelsetOnRails};
