@@ -146,7 +146,7 @@ pub const PAPER_FIGURES: [FigureSpec; 6] = [
         caption: "Figure 5(b): critical speed against lateral stiffness",
         parameter: "k_y",
         lo: 1e4,
-        hi: 1e7,
+        hi: 2e6,
         spacing: Spacing::Geometric,
     },
     FigureSpec {
