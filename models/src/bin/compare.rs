@@ -1,17 +1,27 @@
-//! Timings and linear matrices of a library-API model, for the side-by-side
+//! Timings and linear matrices of library-API models, for the side-by-side
 //! comparison with SymPy mechanics (`bench/compare-sympy/`).
 //!
 //! `compare nlink <n>`: the n-link pendulum on a cart of
-//! `kane-core/examples/support/nlink.rs`. Times (median of repeated runs, each from a
-//! fresh `Context`) (a) the derivation of the full nonlinear equations (model declared,
-//! kinematic stage, `M u' = f`), (b) the linearisation by `Route::Truncation`
-//! including that derivation, and (c) one call of `StateMatrix::at`. Prints one JSON
-//! object: the timings in ms (state matrix in us per call), node counts, and the
-//! linear `M`, `C`, `K` of `M u' + C u + K q = 0` (rows and columns in the order of
-//! `speeds` and `coordinates`, `u0..un` and `q0..qn`) and the state matrix `A` of
-//! `x' = A x` (state order `state`), at g = 9.81, l = 1.0, m = 0.5, m0 = 2.0.
+//! `kane-core/examples/support/nlink.rs`, at g = 9.81, l = 1.0, m = 0.5, m0 = 2.0.
+//!
+//! `compare wheelset`: the Tu (2020) wheelset of `kane-core/examples/support/wheelset.rs`
+//! with the tangency contact (`Contact::Tangency`), at the section 5 parameters and
+//! V = 30 m/s.
+//!
+//! For either model it times (median of repeated runs, each from a fresh `Context`)
+//! (a) the derivation of the full nonlinear equations (model declared, kinematic
+//! stage, `M u' = f`), (b) the linearisation by `Route::Truncation` including that
+//! derivation, (c) the same plus `Linear::forms` (the reduction to a state), and (d)
+//! one call of `StateMatrix::at`; for the wheelset also (e) one call of the
+//! macro-generated `models::Wheelset::state_matrix`. Prints one JSON object: the
+//! timings in ms (state matrices in us per call), node counts, the linear `M`, `C`, `K`
+//! of `M u' + C u + K q = 0` (rows and columns in the order of `speeds` and
+//! `coordinates`: every small coordinate, before any elimination), the stiffness
+//! `form_K` of the reduced state coordinates `form_coordinates` (integrated
+//! coordinates such as the wheelset's roll eliminated, `integrated`; cyclic ones left
+//! out, `ignorable`), and the state matrix `A` of `x' = A x` (state order `state`).
 
-use kane_core::mechanics::{Linear, Route, StateMatrix};
+use kane_core::mechanics::{Linear, LinearForms, Model, Route, StateMatrix};
 use kane_core::{Context, Id, Symbol};
 use std::hint::black_box;
 use std::process::ExitCode;
@@ -19,19 +29,20 @@ use std::time::{Duration, Instant};
 
 #[path = "../../../kane-core/examples/support/nlink.rs"]
 mod nlink;
+#[path = "../../../kane-core/examples/support/wheelset.rs"]
+mod wheelset;
 
-/// The fixed parameter values of the comparison.
-const PARAMS: [(&str, f64); 4] = [("g", 9.81), ("l", 1.0), ("m", 0.5), ("m0", 2.0)];
+/// The parameter values of the n-link comparison.
+const NLINK_PARAMS: [(&str, f64); 4] = [("g", 9.81), ("l", 1.0), ("m", 0.5), ("m0", 2.0)];
+
+/// The forward speed of the wheelset comparison, m/s.
+const WHEELSET_SPEED: f64 = 30.0;
 
 /// Repetitions of a timed stage: at least `MIN_REPS`, and on until `MIN_TIME` has
 /// passed or `MAX_REPS` runs are done.
 const MIN_REPS: usize = 5;
 const MAX_REPS: usize = 201;
 const MIN_TIME: Duration = Duration::from_millis(500);
-
-fn param(cx: &Context, s: Symbol) -> Option<f64> {
-    PARAMS.iter().find(|(n, _)| *n == cx.name(s)).map(|p| p.1)
-}
 
 /// Median of `f`'s wall time over repeated runs, in ms, and the number of runs.
 fn median_ms<T>(mut f: impl FnMut() -> T) -> (f64, usize) {
@@ -87,18 +98,67 @@ fn matrix_json(rows: &[Vec<f64>]) -> String {
     format!("[{}]", rows.join(", "))
 }
 
-fn names_json(cx: &Context, syms: &[Symbol]) -> String {
-    let v: Vec<String> = syms
+fn strings_json<S: AsRef<str>>(items: &[S]) -> String {
+    let v: Vec<String> = items
         .iter()
-        .map(|&s| format!("\"{}\"", cx.name(s)))
+        .map(|s| {
+            format!(
+                "\"{}\"",
+                s.as_ref().replace('\\', "\\\\").replace('"', "\\\"")
+            )
+        })
         .collect();
     format!("[{}]", v.join(", "))
 }
 
-fn evaluate(cx: &Context, m: &[Vec<Id>]) -> Result<Vec<Vec<f64>>, kane_core::Error> {
-    let p = |s| param(cx, s);
+fn names_json(cx: &Context, syms: &[Symbol]) -> String {
+    let v: Vec<&str> = syms.iter().map(|&s| cx.name(s)).collect();
+    strings_json(&v)
+}
+
+/// `name = expression` for each pair, as JSON strings.
+fn relations_json(cx: &Context, pairs: &[(Symbol, Id)]) -> String {
+    let v: Vec<String> = pairs
+        .iter()
+        .map(|&(s, e)| format!("{} = {}", cx.name(s), cx.to_text(e)))
+        .collect();
+    strings_json(&v)
+}
+
+/// One JSON object from its fields (each value already JSON).
+fn object_json(fields: &[(&str, String)]) -> String {
+    let v: Vec<String> = fields
+        .iter()
+        .map(|(k, x)| format!("\"{k}\": {x}"))
+        .collect();
+    format!("{{{}}}", v.join(", "))
+}
+
+fn params_json(params: &[(&str, f64)]) -> String {
+    let fields: Vec<(&str, String)> = params.iter().map(|&(n, x)| (n, num(x))).collect();
+    object_json(&fields)
+}
+
+/// The value of a parameter symbol by name.
+fn lookup(params: &[(&'static str, f64)], cx: &Context, s: Symbol) -> Option<f64> {
+    params.iter().find(|(n, _)| *n == cx.name(s)).map(|p| p.1)
+}
+
+fn evaluate(
+    cx: &Context,
+    params: &[(&'static str, f64)],
+    m: &[Vec<Id>],
+) -> Result<Vec<Vec<f64>>, kane_core::Error> {
+    let p = |s| lookup(params, cx, s);
     m.iter()
         .map(|r| r.iter().map(|&e| cx.eval(e, &p)).collect())
+        .collect()
+}
+
+/// A matrix (nalgebra's, by its entries) as rows.
+fn rows_of(nrows: usize, ncols: usize, at: impl Fn(usize, usize) -> f64) -> Vec<Vec<f64>> {
+    (0..nrows)
+        .map(|i| (0..ncols).map(|j| at(i, j)).collect())
         .collect()
 }
 
@@ -109,12 +169,23 @@ fn linear_nodes(cx: &Context, lin: &Linear) -> usize {
     cx.dag_size(&roots)
 }
 
-fn run_nlink(n: usize) -> Result<String, String> {
+/// The results and timings of one model, declared afresh by `declare` each time.
+struct Measured {
+    cx: Context,
+    lin: Linear,
+    forms: LinearForms,
+    fields: Vec<(&'static str, String)>,
+}
+
+fn measure(
+    declare: impl Fn(&mut Context) -> Model,
+    params: &[(&'static str, f64)],
+) -> Result<Measured, String> {
     let err = |e: kane_core::Error| e.to_string();
     // Untimed run: the results and node counts.
     let mut cx = Context::new();
-    let sys = nlink::nlink(&mut cx, n);
-    let d = sys.model.derive(&mut cx).map_err(err)?;
+    let model = declare(&mut cx);
+    let d = model.derive(&mut cx).map_err(err)?;
     let eqs = d.equations(&mut cx).map_err(err)?;
     let mut roots: Vec<Id> = eqs.mass.iter().flatten().copied().collect();
     roots.extend(&eqs.forcing);
@@ -122,60 +193,166 @@ fn run_nlink(n: usize) -> Result<String, String> {
     let lin = d.linearize(&mut cx, Route::Truncation).map_err(err)?;
     let lin_nodes = linear_nodes(&cx, &lin);
     let (m, c, k) = (
-        evaluate(&cx, &lin.mass).map_err(err)?,
-        evaluate(&cx, &lin.damping).map_err(err)?,
-        evaluate(&cx, &lin.stiffness).map_err(err)?,
+        evaluate(&cx, params, &lin.mass).map_err(err)?,
+        evaluate(&cx, params, &lin.damping).map_err(err)?,
+        evaluate(&cx, params, &lin.stiffness).map_err(err)?,
     );
     let forms = lin.forms(&mut cx).map_err(err)?;
+    let form_k = evaluate(&cx, params, &forms.stiffness).map_err(err)?;
     let sm = StateMatrix::new(&cx, &forms).map_err(err)?;
-    let p = |s| param(&cx, s);
+    let p = |s| lookup(params, &cx, s);
     let a = sm.at(&p).map_err(|e| e.to_string())?;
-    let a_rows: Vec<Vec<f64>> = (0..a.nrows())
-        .map(|i| (0..a.ncols()).map(|j| a[(i, j)]).collect())
-        .collect();
+    let a_rows = rows_of(a.nrows(), a.ncols(), |i, j| a[(i, j)]);
     let mut state = forms.coordinates.clone();
     state.extend(&forms.speeds);
 
     // Timed runs, each from a fresh context.
     let (derive_ms, derive_reps) = median_ms(|| {
         let mut cx = Context::new();
-        let sys = nlink::nlink(&mut cx, n);
-        let d = sys.model.derive(&mut cx).unwrap();
+        let model = declare(&mut cx);
+        let d = model.derive(&mut cx).unwrap();
         d.equations(&mut cx).unwrap()
     });
     let (linearize_ms, linearize_reps) = median_ms(|| {
         let mut cx = Context::new();
-        let sys = nlink::nlink(&mut cx, n);
-        let d = sys.model.derive(&mut cx).unwrap();
+        let model = declare(&mut cx);
+        let d = model.derive(&mut cx).unwrap();
         d.linearize(&mut cx, Route::Truncation).unwrap()
+    });
+    let (forms_ms, forms_reps) = median_ms(|| {
+        let mut cx = Context::new();
+        let model = declare(&mut cx);
+        let d = model.derive(&mut cx).unwrap();
+        let lin = d.linearize(&mut cx, Route::Truncation).unwrap();
+        lin.forms(&mut cx).unwrap()
     });
     let (state_us, state_batch) = per_call_us(|| sm.at(&p).unwrap());
 
-    Ok(format!(
-        "{{\"model\": \"nlink\", \"n\": {n}, \
-         \"params\": {{\"g\": 9.81, \"l\": 1.0, \"m\": 0.5, \"m0\": 2.0}}, \
-         \"derive_ms\": {}, \"derive_reps\": {derive_reps}, \
-         \"linearize_ms\": {}, \"linearize_reps\": {linearize_reps}, \
-         \"state_matrix_us\": {}, \"state_matrix_batch\": {state_batch}, \
-         \"nonlinear_nodes\": {nonlinear_nodes}, \"linear_nodes\": {lin_nodes}, \
-         \"context_nodes\": {}, \
-         \"speeds\": {}, \"coordinates\": {}, \"M\": {}, \"C\": {}, \"K\": {}, \
-         \"state\": {}, \"A\": {}}}",
-        num(derive_ms),
-        num(linearize_ms),
-        num(state_us),
-        cx.len(),
-        names_json(&cx, &lin.speeds),
-        names_json(&cx, &lin.coordinates),
-        matrix_json(&m),
-        matrix_json(&c),
-        matrix_json(&k),
-        names_json(&cx, &state),
-        matrix_json(&a_rows),
-    ))
+    let fields = vec![
+        ("params", params_json(params)),
+        ("derive_ms", num(derive_ms)),
+        ("derive_reps", derive_reps.to_string()),
+        ("linearize_ms", num(linearize_ms)),
+        ("linearize_reps", linearize_reps.to_string()),
+        ("linearize_forms_ms", num(forms_ms)),
+        ("linearize_forms_reps", forms_reps.to_string()),
+        ("state_matrix_us", num(state_us)),
+        ("state_matrix_batch", state_batch.to_string()),
+        ("nonlinear_nodes", nonlinear_nodes.to_string()),
+        ("linear_nodes", lin_nodes.to_string()),
+        ("context_nodes", cx.len().to_string()),
+        ("speeds", names_json(&cx, &lin.speeds)),
+        ("coordinates", names_json(&cx, &lin.coordinates)),
+        ("M", matrix_json(&m)),
+        ("C", matrix_json(&c)),
+        ("K", matrix_json(&k)),
+        ("form_coordinates", names_json(&cx, &forms.coordinates)),
+        ("integrated", relations_json(&cx, &forms.integrated)),
+        ("ignorable", names_json(&cx, &forms.ignorable)),
+        ("form_K", matrix_json(&form_k)),
+        ("state", names_json(&cx, &state)),
+        ("A", matrix_json(&a_rows)),
+    ];
+    Ok(Measured {
+        cx,
+        lin,
+        forms,
+        fields,
+    })
 }
 
-const USAGE: &str = "usage: compare nlink <n>   (n >= 1: links of the pendulum on a cart)";
+fn run_nlink(n: usize) -> Result<String, String> {
+    let r = measure(|cx| nlink::nlink(cx, n).model, &NLINK_PARAMS)?;
+    let mut fields = vec![("model", "\"nlink\"".to_string()), ("n", n.to_string())];
+    fields.extend(r.fields);
+    Ok(object_json(&fields))
+}
+
+fn run_wheelset() -> Result<String, String> {
+    use wheelset::{Contact, paper_parameters};
+    let mut params = paper_parameters();
+    params.push(("V", WHEELSET_SPEED));
+    let r = measure(
+        |cx| wheelset::wheelset(cx, Contact::Tangency).model,
+        &params,
+    )?;
+    let cx = &r.cx;
+
+    // The macro-generated model of models/src/wheelset.rs at the same parameters.
+    let w = models::Wheelset::paper();
+    let macro_params = [
+        ("a", w.a),
+        ("r0", w.r0),
+        ("lambda", w.lambda),
+        ("m", w.m),
+        ("I1", w.I1),
+        ("I2", w.I2),
+        ("f11", w.f11),
+        ("f12", w.f12),
+        ("f22", w.f22),
+        ("f33", w.f33),
+        ("k_x", w.k_x),
+        ("c_x", w.c_x),
+        ("k_y", w.k_y),
+        ("c_y", w.c_y),
+        ("k_psi", w.k_psi),
+        ("c_psi", w.c_psi),
+        ("W_A", w.W_A),
+    ];
+    for (name, x) in macro_params {
+        let lib = params.iter().find(|p| p.0 == name).map(|p| p.1);
+        if lib != Some(x) {
+            return Err(format!(
+                "parameter {name}: macro model {x}, library model {lib:?}"
+            ));
+        }
+    }
+    let a = w.state_matrix(WHEELSET_SPEED).map_err(|e| e.to_string())?;
+    let a_macro = rows_of(a.nrows(), a.ncols(), |i, j| a[(i, j)]);
+    let (macro_us, macro_batch) =
+        per_call_us(|| w.state_matrix(black_box(WHEELSET_SPEED)).unwrap());
+
+    let mut fields = vec![
+        ("model", "\"wheelset\"".to_string()),
+        ("contact", "\"tangency\"".to_string()),
+        ("V", num(WHEELSET_SPEED)),
+    ];
+    fields.extend(r.fields);
+    fields.extend([
+        ("dependent", relations_json(cx, &r.lin.dependent)),
+        ("kinematic", relations_json(cx, &r.lin.kinematic)),
+        ("macro_state_matrix_us", num(macro_us)),
+        ("macro_state_matrix_batch", macro_batch.to_string()),
+        ("macro_state", strings_json(&models::Wheelset::STATE_NAMES)),
+        ("A_macro", matrix_json(&a_macro)),
+    ]);
+    let so = r
+        .forms
+        .second_order
+        .as_ref()
+        .ok_or("the wheelset's linear forms have no second-order form")?;
+    let err = |e: kane_core::Error| e.to_string();
+    let second = object_json(&[
+        ("coordinates", names_json(cx, &so.coordinates)),
+        (
+            "M",
+            matrix_json(&evaluate(cx, &params, &so.mass).map_err(err)?),
+        ),
+        (
+            "C",
+            matrix_json(&evaluate(cx, &params, &so.damping).map_err(err)?),
+        ),
+        (
+            "K",
+            matrix_json(&evaluate(cx, &params, &so.stiffness).map_err(err)?),
+        ),
+    ]);
+    fields.push(("second_order", second));
+    Ok(object_json(&fields))
+}
+
+const USAGE: &str = "usage: compare nlink <n>   (n >= 1: links of the pendulum on a cart)\n       \
+                     compare wheelset   (the Tu 2020 wheelset, tangency contact, V = 30 m/s)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -184,6 +361,7 @@ fn main() -> ExitCode {
             Ok(n) if n >= 1 => run_nlink(n),
             _ => Err(format!("bad size `{n}`\n{USAGE}")),
         },
+        [model] if model == "wheelset" => run_wheelset(),
         _ => Err(USAGE.into()),
     };
     match result {
