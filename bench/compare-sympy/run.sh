@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# SymPy mechanics against kane on the n-link pendulum on a cart.
+# SymPy mechanics against kane on the Tu (2020) wheelset and the n-link pendulum on a cart.
 # Creates .venv here, installs the pinned requirements from PyPI, runs compare.py
-# (arguments are passed on, e.g. ./run.sh --sizes 1,2,3). See README.md.
+# (arguments are passed on, e.g. ./run.sh --models wheelset). See README.md.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
