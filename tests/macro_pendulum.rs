@@ -66,6 +66,24 @@ fn pendulum_matrices_are_the_closed_form() {
     assert!(texts.contains(&"l^2*m*q'' + g*l*m*q = 0"), "{texts:?}");
 }
 
+/// A diagonal mass matrix gives the state matrix in closed form; a zero entry of it is
+/// a typed singular-system error, not a matrix of infinities.
+#[test]
+fn a_zero_mass_is_a_singular_system() {
+    let p = Pendulum {
+        m: 0.0,
+        l: 0.5,
+        g: 9.81,
+    };
+    let e = p.state_matrix(0.0).unwrap_err();
+    assert!(
+        matches!(e, kane::core::Error::SingularSystem { .. }),
+        "{e:?}"
+    );
+    let e = p.modes(0.0).unwrap_err();
+    assert!(e.to_string().contains("u'"), "{e}");
+}
+
 #[test]
 fn pendulum_nonlinear_rhs_is_g_over_l_sin_q() {
     let p = Pendulum {

@@ -3,7 +3,10 @@
 //! Every DAG node used more than once becomes one `let`; single-use nodes are inlined
 //! into their parent up to a bounded nesting depth (deeper chains are cut into `let`s
 //! too), so the emitted code is linear in the DAG size and never deeply nested.
-//! Source text is produced first (cheap); [`Context::to_rust`] lexes it into tokens.
+//! A base that divides in more than one product gets its reciprocal computed once
+//! (`let inv_V = 1.0 / V;`) and those products multiply by it: divisions cost several
+//! times a multiplication. Source text is produced first (cheap); [`Context::to_rust`]
+//! lexes it into tokens.
 
 use crate::node::Node;
 use crate::{Context, Error, Id, Result, Symbol};
@@ -101,9 +104,27 @@ impl Context {
         for &e in exprs {
             *uses.entry(e).or_default() += 1;
         }
+        // Bases that divide in more than one product: their reciprocals are shared.
+        let mut divides: FxHashMap<Id, u32> = FxHashMap::default();
+        for &id in &order {
+            if let Node::Mul { factors, .. } = &self.nodes[id.index()].node {
+                for (b, e) in factors.iter() {
+                    if *e < 0 {
+                        *divides.entry(*b).or_default() += 1;
+                    }
+                }
+            }
+        }
+        let shared_divisors: FxHashSet<Id> = divides
+            .into_iter()
+            .filter(|&(_, n)| n > 1)
+            .map(|(b, _)| b)
+            .collect();
         let mut em = Emitter {
             cx: self,
             symbol,
+            shared_divisors,
+            reciprocals: FxHashMap::default(),
             sym_text: FxHashMap::default(),
             constant: FxHashMap::default(),
             emitted: FxHashMap::default(),
@@ -180,6 +201,10 @@ impl Context {
 struct Emitter<'a> {
     cx: &'a Context,
     symbol: &'a dyn Fn(Symbol) -> String,
+    /// Bases dividing in more than one product.
+    shared_divisors: FxHashSet<Id>,
+    /// The `let` name of each shared divisor's reciprocal, once bound.
+    reciprocals: FxHashMap<Id, String>,
     sym_text: FxHashMap<Symbol, String>,
     constant: FxHashMap<Id, f64>,
     emitted: FxHashMap<Id, Emitted>,
@@ -222,6 +247,28 @@ impl Emitter<'_> {
             _ => format!("t{}", self.temporaries),
         };
         self.taken.insert(name.clone());
+        name
+    }
+
+    /// The name of `1 / b`, bound by a `let` the first time it is asked for.
+    fn reciprocal(&mut self, b: Id) -> String {
+        if let Some(n) = self.reciprocals.get(&b) {
+            return n.clone();
+        }
+        let (text, _) = self.child(b, Prec::Atom);
+        let readable = match &self.cx.nodes[b.index()].node {
+            Node::Sym(s) => Some(format!("inv_{}", identifier(self.cx.name(*s)))),
+            _ => self.names.get(&b).map(|n| format!("inv_{n}")),
+        };
+        let name = match readable {
+            Some(n) if !self.taken.contains(&n) => n,
+            _ => format!("t{}", self.temporaries),
+        };
+        self.taken.insert(name.clone());
+        self.operations += 1;
+        let _ = writeln!(self.bindings, "let {name} = 1.0 / {text};");
+        self.temporaries += 1;
+        self.reciprocals.insert(b, name.clone());
         name
     }
 
@@ -304,6 +351,16 @@ impl Emitter<'_> {
                 }
                 for (b, e) in factors.iter() {
                     let p = e.unsigned_abs();
+                    if *e < 0 && self.shared_divisors.contains(b) {
+                        let r = self.reciprocal(*b);
+                        num.push(if p == 1 {
+                            r
+                        } else {
+                            self.operations += 1;
+                            format!("{r}.powi({p})")
+                        });
+                        continue;
+                    }
                     let need = if p == 1 && *e > 0 {
                         Prec::Prod
                     } else {

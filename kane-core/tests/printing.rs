@@ -173,3 +173,30 @@ fn rust_code_hoists_shared_subexpressions() {
     );
     insta::assert_snapshot!(text);
 }
+
+/// A base dividing in several products is inverted once and multiplied by; a base
+/// dividing once stays a division.
+#[test]
+fn rust_code_shares_reciprocals() {
+    let mut cx = Context::new();
+    let syms: Vec<Symbol> = ["x", "y", "z", "V", "a"]
+        .iter()
+        .map(|n| cx.symbol(n, Role::Parameter).unwrap())
+        .collect();
+    let [x, y, z, v, a] = [0, 1, 2, 3, 4].map(|i| cx.sym(syms[i]));
+    let e1 = cx.div(x, v).unwrap();
+    let e2 = cx.div(y, v).unwrap();
+    let va = cx.mul(v, a);
+    let e3 = cx.div(z, va).unwrap();
+    let e4 = cx.div(x, a).unwrap();
+    let e5 = cx.div(y, z).unwrap();
+    let src = cx
+        .to_rust_source(&[e1, e2, e3, e4, e5], &|s| cx.name(s).to_string())
+        .unwrap();
+    let all = format!("{}{}", src.bindings, src.outputs.join(";"));
+    assert_eq!(all.matches("1.0 / V").count(), 1, "{all}");
+    assert_eq!(all.matches("1.0 / a").count(), 1, "{all}");
+    // Only `z` divides once: the one division left besides the two reciprocals.
+    assert_eq!(all.matches('/').count(), 3, "{all}");
+    assert!(src.outputs[4].contains("/ z"), "{all}");
+}

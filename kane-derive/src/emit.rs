@@ -341,6 +341,56 @@ fn doc_block(title: &str, eqs: &[&Eq]) -> TokenStream {
     quote!(#(#[doc = #docs])*)
 }
 
+/// The entries of the state matrix `A = [[R, T], [-M^-1 K, -M^-1 C]]` in closed form,
+/// row by row, followed by the diagonal of `M`, when the mass matrix is diagonal (`None`
+/// otherwise, or when a diagonal entry is identically zero).
+fn diagonal_state_entries(
+    cx: &mut Context,
+    forms: &LinearForms,
+    sites: &Sites,
+) -> syn::Result<Option<Vec<Id>>> {
+    let nu = forms.speeds.len();
+    let diagonal = (0..nu).all(|i| (0..nu).all(|j| i == j || cx.is_zero(forms.mass[i][j])));
+    if !diagonal || (0..nu).any(|i| cx.is_zero(forms.mass[i][i])) {
+        return Ok(None);
+    }
+    let mut entries = Vec::new();
+    for (r, t) in forms.rates_coordinates.iter().zip(&forms.rates_speeds) {
+        entries.extend(r.iter().chain(t).copied());
+    }
+    for i in 0..nu {
+        let mii = forms.mass[i][i];
+        for &e in forms.stiffness[i].iter().chain(&forms.damping[i]) {
+            let minus = cx.neg(e);
+            let a = cx
+                .div(minus, mii)
+                .map_err(|e| sites.error(Stage::Forms, "cannot form the state matrix", e))?;
+            entries.push(a);
+        }
+    }
+    entries.extend((0..nu).map(|i| forms.mass[i][i]));
+    Ok(Some(entries))
+}
+
+/// The closed-form state matrix's code: the `let` bindings (ending with the diagonal of
+/// `M` bound to names), the entries, and those names (tested against zero at run time).
+fn diagonal_state_code(
+    cx: &Context,
+    entries: &[Id],
+    nu: usize,
+    syms: &Symbols<'_>,
+    sites: &Sites,
+) -> syn::Result<(TokenStream, Vec<TokenStream>, Vec<proc_macro2::Ident>)> {
+    let (bindings, mut outs) = code(cx, entries, syms, sites, "the linear equations")?;
+    let diag = outs.split_off(entries.len() - nu);
+    let names: Vec<proc_macro2::Ident> = (0..nu).map(|i| format_ident!("__m{}", i)).collect();
+    let bindings = quote! {
+        #bindings
+        #(let #names: f64 = #diag;)*
+    };
+    Ok((bindings, outs, names))
+}
+
 /// Derive, linearise (both routes, cross-checked) and emit.
 pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     let sites = low.sites.clone();
@@ -586,6 +636,11 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     let nq = forms.coordinates.len();
     let nu = forms.speeds.len();
     let ns = nq + nu;
+    let diagonal = if low.emit.state_matrix {
+        diagonal_state_entries(cx, &forms, &sites)?
+    } else {
+        None
+    };
     let no_state: [Symbol; 0] = [];
     let msyms = Symbols {
         cx,
@@ -646,19 +701,58 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         .chain(&forms.speeds)
         .map(|s| cx.name(*s).to_string())
         .collect();
-    let singular = quote! {
-        || ::kane::core::Error::SingularSystem {
+    let singular_error = quote! {
+        ::kane::core::Error::SingularSystem {
             unknowns: [#(#speed_names),*].iter().map(|s| s.to_string()).collect(),
             rank: 0,
         }
     };
+    let singular = quote!(|| #singular_error);
     if low.emit.state_matrix {
         let doc = doc_block(
             "The state matrix `A` of `x' = A x`, `x` = the state coordinates then the independent \
              speeds (see `STATE_NAMES`), from the linear equations",
             &first_docs,
         );
-        let (nqv, nuv) = (nq, nu);
+        let closed = match &diagonal {
+            Some(entries) => Some(diagonal_state_code(cx, entries, nu, &msyms, &sites)?),
+            None => None,
+        };
+        let body = match closed {
+            // A diagonal mass matrix (the usual case): every entry of A in closed form,
+            // `-K[i][j] / M[i][i]`, with shared subexpressions computed once.
+            Some((bindings, entries, diagonal)) => {
+                let a_val = matrix_value(ns, ns, &entries);
+                quote! {
+                    #bindings
+                    if #(#diagonal == 0.0)||* {
+                        return ::core::result::Result::Err(#singular_error);
+                    }
+                    ::core::result::Result::Ok(#a_val)
+                }
+            }
+            None => {
+                let (nqv, nuv) = (nq, nu);
+                quote! {
+                    #lb
+                    let m = #m_val;
+                    let c = #c_val;
+                    let k = #k_val;
+                    let t = #t_val;
+                    let r = #r_val;
+                    // Closed-form inverses up to 4 x 4 (nalgebra), LU beyond.
+                    let mi = m.try_inverse().ok_or_else(#singular)?;
+                    let mk = mi * k;
+                    let mc = mi * c;
+                    let mut a = <#state_ty>::zeros();
+                    a.fixed_view_mut::<#nqv, #nqv>(0, 0).copy_from(&r);
+                    a.fixed_view_mut::<#nqv, #nuv>(0, #nqv).copy_from(&t);
+                    a.fixed_view_mut::<#nuv, #nqv>(#nqv, 0).copy_from(&(-mk));
+                    a.fixed_view_mut::<#nuv, #nuv>(#nqv, #nqv).copy_from(&(-mc));
+                    ::core::result::Result::Ok(a)
+                }
+            }
+        };
         items.push(quote! {
             #doc
             ///
@@ -666,22 +760,7 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
             /// A singular mass matrix at these parameters.
             #vis fn state_matrix(&self, speed: f64) -> ::core::result::Result<#state_ty, ::kane::core::Error> {
                 let _ = speed;
-                #lb
-                let m = #m_val;
-                let c = #c_val;
-                let k = #k_val;
-                let t = #t_val;
-                let r = #r_val;
-                // Closed-form inverses up to 4 x 4 (nalgebra), LU beyond.
-                let mi = m.try_inverse().ok_or_else(#singular)?;
-                let mk = mi * k;
-                let mc = mi * c;
-                let mut a = <#state_ty>::zeros();
-                a.fixed_view_mut::<#nqv, #nqv>(0, 0).copy_from(&r);
-                a.fixed_view_mut::<#nqv, #nuv>(0, #nqv).copy_from(&t);
-                a.fixed_view_mut::<#nuv, #nqv>(#nqv, 0).copy_from(&(-mk));
-                a.fixed_view_mut::<#nuv, #nuv>(#nqv, #nqv).copy_from(&(-mc));
-                ::core::result::Result::Ok(a)
+                #body
             }
 
             /// The linear first-order right-hand side `x' = A x` (see `state_matrix`).
