@@ -1,5 +1,6 @@
 //! Models built with kane: the flagship Tu (2020) wheelset ([`wheelset`]) and a bogie
-//! of two of them ([`bogie`]), declared with `kane::model!`, with the transcribed
+//! of two of them ([`bogie`]), a full vehicle of two bogies and a car body
+//! ([`vehicle`]), declared with `kane::model!`, with the transcribed
 //! printed equations ([`reference`]) and the errata found in them ([`errata`]); the
 //! analysis around them: parameter sweeps of the critical speed ([`sweep`]), the
 //! paper's Figures 5-7 and the bogie sweeps ([`figures`]), the section 5 claims
@@ -16,8 +17,10 @@ pub mod onset;
 pub mod plot;
 pub mod reference;
 pub mod sweep;
+pub mod vehicle;
 pub mod wheelset;
 
 pub use bogie::{Bogie, BogieFrame};
 pub use reference::{CorrectedEq93, GargDukkipatiEq97, GargDukkipatiEq97Reported, PrintedEq93};
+pub use vehicle::{RollingBogieFrame, Vehicle};
 pub use wheelset::{Wheelset, WheelsetLiteral, WheelsetOnRails};
