@@ -1,7 +1,15 @@
-//! The macro's own compile-time cost: expanding the wheelset blocks of
-//! `models/src/wheelset.rs` (parse, lower onto kane-core, derive, linearise by both
-//! routes, form, emit), outside the compiler. The macro's modules are compiled into
-//! this benchmark directly (a proc-macro crate exports nothing else).
+//! The macro's own compile-time cost, outside the compiler: the expansion of every
+//! model block of `models/src/{wheelset,bogie,vehicle}.rs` (parse, lower onto
+//! kane-core, derive, linearise by both routes, form, emit), each with the
+//! declarations it includes prepended as the replay macros would; for the wheelset,
+//! the bogie and the vehicle also the stages apart (lowering; lowering and Kane's full
+//! nonlinear equations; lowering and the linearisation by truncation), and the size
+//! of what is emitted, printed once: nodes of the emitted expressions written as trees
+//! (before CSE: every use of a shared subexpression counted again), DAG nodes (after
+//! CSE: each distinct subexpression once, what the `let`s bind), and the operations
+//! and `let`s of the emitted Rust. The macro's modules are compiled into this
+//! benchmark directly (a proc-macro crate exports nothing else). Peak memory is
+//! measured by the `expand_memory` benchmark.
 
 #![allow(dead_code)]
 
@@ -20,85 +28,143 @@ mod rename;
 #[path = "../src/value.rs"]
 mod value;
 
+#[path = "support/inputs.rs"]
+mod inputs;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use expand::expand;
+use kane_core::mechanics::Route;
+use kane_core::{Context, Id};
+use proc_macro2::TokenStream;
+use std::collections::HashMap;
 use std::hint::black_box;
 
-/// The braced body of a `model Name { .. }` block.
-fn body_of(tokens: &proc_macro2::TokenStream) -> proc_macro2::TokenStream {
-    tokens
-        .clone()
-        .into_iter()
-        .filter_map(|t| match t {
-            proc_macro2::TokenTree::Group(g) if g.delimiter() == proc_macro2::Delimiter::Brace => {
-                Some(g.stream())
-            }
-            _ => None,
-        })
-        .last()
-        .unwrap_or_default()
+/// The models whose stages and sizes are reported, smallest first.
+const GROWTH: [&str; 3] = ["Wheelset", "Bogie", "Vehicle"];
+
+/// Parse and lower an expansion's input.
+fn lowered(tokens: &TokenStream) -> lower::Lowered {
+    let decl: ast::ModelDecl = syn::parse2(tokens.clone()).expect("the model parses");
+    lower::lower(decl).unwrap_or_else(|e| panic!("the model lowers: {e}"))
 }
 
-/// The token bodies of every `kane::model! { ... }` in a source file.
-fn blocks(path: &str) -> Vec<(String, proc_macro2::TokenStream)> {
-    let text = std::fs::read_to_string(path).expect("models/src/wheelset.rs");
-    let file = syn::parse_file(&text).expect("the models source parses");
-    file.items
-        .into_iter()
-        .filter_map(|item| match item {
-            syn::Item::Macro(m)
-                if m.mac
-                    .path
-                    .segments
-                    .last()
-                    .is_some_and(|s| s.ident == "model") =>
-            {
-                let name = m
-                    .mac
-                    .tokens
-                    .clone()
-                    .into_iter()
-                    .find_map(|t| match t {
-                        proc_macro2::TokenTree::Ident(i) if i != "pub" && i != "model" => {
-                            Some(i.to_string())
-                        }
-                        _ => None,
-                    })
-                    .unwrap_or_default();
-                Some((name, m.mac.tokens))
-            }
-            _ => None,
+/// Nodes of `roots` written as trees: each root's node count with every use of a
+/// shared subexpression counted again (numeric coefficients of sums and exponents of
+/// products are part of their node).
+fn tree_nodes(cx: &Context, roots: &[Id]) -> f64 {
+    let mut size: HashMap<Id, f64> = HashMap::new();
+    for id in cx.topo_order(roots) {
+        let s = 1.0 + cx.node(id).children().map(|c| size[&c]).sum::<f64>();
+        size.insert(id, s);
+    }
+    roots.iter().map(|r| size[r]).sum()
+}
+
+/// One emitted set of expressions: trees, DAG, operations and `let`s of its Rust.
+fn sizes(cx: &Context, what: &str, roots: &[Id]) -> String {
+    let src = cx
+        .to_rust_source(roots, &|s| {
+            format!("p.{}", kane_core::identifier(cx.name(s)))
         })
-        .collect()
+        .expect("Rust emission");
+    format!(
+        "{what}: {} entries, {:.0} tree nodes, {} DAG nodes, {} ops, {} lets",
+        roots.len(),
+        tree_nodes(cx, roots),
+        cx.dag_size(roots),
+        src.operations,
+        src.temporaries
+    )
+}
+
+/// The sizes of what the macro emits for a model: the linear matrices of the state
+/// form (`M, C, K, T, R`), the second-order `M, C, K`, and the nonlinear equations
+/// (kinematic equations, `M(q)`, `f(q, u, t)`), derived as `emit` does.
+fn report(name: &str, tokens: &TokenStream) {
+    let mut low = lowered(tokens);
+    let env = &mut low.env;
+    let cx = &mut env.cx;
+    let d = env.model.derive(cx).expect("derive");
+    let lin = d.linearize(cx, Route::Truncation).expect("linearise");
+    let forms = lin.forms(cx).expect("forms");
+    let nl = d.equations(cx).expect("nonlinear equations");
+    let mut linear: Vec<Id> = Vec::new();
+    for m in [
+        &forms.mass,
+        &forms.damping,
+        &forms.stiffness,
+        &forms.rates_speeds,
+        &forms.rates_coordinates,
+    ] {
+        linear.extend(m.iter().flatten().copied());
+    }
+    let mut second: Vec<Id> = Vec::new();
+    if let Some(so) = &forms.second_order {
+        for m in [&so.mass, &so.damping, &so.stiffness] {
+            second.extend(m.iter().flatten().copied());
+        }
+    }
+    let mut nonlinear: Vec<Id> = d.constrained_kinematic.iter().map(|p| p.1).collect();
+    nonlinear.extend(nl.mass.iter().flatten());
+    nonlinear.extend(&nl.forcing);
+    let dof = forms
+        .second_order
+        .as_ref()
+        .map_or(0, |s| s.coordinates.len());
+    eprintln!(
+        "size {name} ({dof} DOF, {} states; context {} nodes):\n  {}\n  {}\n  {}",
+        forms.coordinates.len() + forms.speeds.len(),
+        cx.len(),
+        sizes(cx, "linear state form M, C, K, T, R", &linear),
+        sizes(cx, "second-order M, C, K", &second),
+        sizes(cx, "nonlinear kinematics, M(q), f", &nonlinear),
+    );
 }
 
 fn bench(c: &mut Criterion) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/src/wheelset.rs");
+    let all = inputs::blocks();
     let mut g = c.benchmark_group("expand");
-    let all = blocks(path);
-    for (name, tokens) in &all {
-        // A model that includes others is expanded with their declarations prepended,
-        // as their replay macros would do: the cost of the real expansion, not of the
-        // first step that calls a replay macro.
-        let mut withs = proc_macro2::TokenStream::new();
-        for (other, body) in &all {
-            let included = format!("include crate :: wheelset :: {other}");
-            if other != name && tokens.to_string().contains(&included) {
-                let ident = proc_macro2::Ident::new(other, proc_macro2::Span::call_site());
-                let inner = body_of(body);
-                withs.extend(quote::quote!(@with #ident { #inner }));
-            }
-        }
-        let tokens: proc_macro2::TokenStream = withs.into_iter().chain(tokens.clone()).collect();
-        let name = name.clone();
-        let out = expand(tokens.clone());
-        let text = out.to_string();
+    g.sample_size(10);
+    for block in &all {
+        let tokens = inputs::input(&all, &block.name);
+        let text = expand(tokens.clone()).to_string();
         assert!(
             !text.contains("compile_error"),
-            "{name} does not expand: {text:.300}"
+            "{} does not expand: {text:.300}",
+            block.name
         );
-        eprintln!("{name}: {} bytes of generated tokens", text.len());
-        g.bench_function(&name, |b| b.iter(|| black_box(expand(tokens.clone()))));
+        eprintln!("{}: {} bytes of generated tokens", block.name, text.len());
+        g.bench_function(&block.name, |b| {
+            b.iter(|| black_box(expand(tokens.clone())))
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("stages");
+    g.sample_size(10);
+    for name in GROWTH {
+        let tokens = inputs::input(&all, name);
+        report(name, &tokens);
+        g.bench_function(format!("lower/{name}"), |b| {
+            b.iter(|| black_box(lowered(&tokens)))
+        });
+        g.bench_function(format!("derive_nonlinear/{name}"), |b| {
+            b.iter(|| {
+                let mut low = lowered(&tokens);
+                let env = &mut low.env;
+                let d = env.model.derive(&mut env.cx).expect("derive");
+                black_box(d.equations(&mut env.cx).expect("equations"));
+            })
+        });
+        g.bench_function(format!("derive_linearise/{name}"), |b| {
+            b.iter(|| {
+                let mut low = lowered(&tokens);
+                let env = &mut low.env;
+                let d = env.model.derive(&mut env.cx).expect("derive");
+                let lin = d.linearize(&mut env.cx, Route::Truncation).expect("linear");
+                black_box(lin.forms(&mut env.cx).expect("forms"));
+            })
+        });
     }
     g.finish();
 }

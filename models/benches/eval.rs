@@ -1,11 +1,11 @@
 //! Evaluation of the generated wheelset code against a hand-written nalgebra
 //! implementation of the printed eq. (93), in one benchmark group, and the critical
-//! speed by each route.
+//! speed by each route; the bogie's and the vehicle's state matrix and critical speed.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kane::__private::nalgebra::{Matrix2, SMatrix, SVector};
 use kane::LinearModel;
-use models::{PrintedEq93, Wheelset};
+use models::{Bogie, PrintedEq93, Vehicle, Wheelset};
 use std::hint::black_box;
 
 /// The printed (93) as a hand-written state matrix: `[[0, I], [-M^-1 K, -M^-1 C]]`.
@@ -47,5 +47,38 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The bogie (12 states) and the 17-degree-of-freedom vehicle (34 states): state
+/// matrix at a speed, and the critical speed per evaluation by each route over the
+/// same 5-150 m/s range as the wheelset.
+fn bench_bogie_vehicle(c: &mut Criterion) {
+    let b = Bogie::paper();
+    let v = Vehicle::paper();
+    let mut g = c.benchmark_group("bogie_critical_speed");
+    g.bench_function("eigenvalues", |bch| {
+        bch.iter(|| black_box(b.critical_speed(5.0, 150.0).unwrap()))
+    });
+    g.bench_function("routh_hurwitz", |bch| {
+        bch.iter(|| black_box(b.critical_speed_routh(5.0, 150.0).unwrap()))
+    });
+    g.finish();
+    let mut g = c.benchmark_group("state_matrix");
+    g.bench_function("bogie", |bch| {
+        bch.iter(|| black_box(b.state_matrix(black_box(25.0)).unwrap()))
+    });
+    g.bench_function("vehicle", |bch| {
+        bch.iter(|| black_box(v.state_matrix(black_box(25.0)).unwrap()))
+    });
+    g.finish();
+    let mut g = c.benchmark_group("vehicle_critical_speed");
+    g.sample_size(20);
+    g.bench_function("eigenvalues", |bch| {
+        bch.iter(|| black_box(v.critical_speed(5.0, 150.0).unwrap()))
+    });
+    g.bench_function("routh_hurwitz", |bch| {
+        bch.iter(|| black_box(v.critical_speed_routh(5.0, 150.0).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_bogie_vehicle);
 criterion_main!(benches);
