@@ -35,7 +35,8 @@ fn main() {
         .filter(|a| !a.starts_with("--"))
         .collect();
     for block in &all {
-        if !filter.is_empty() && !filter.iter().any(|f| block.name.contains(f.as_str())) {
+        let id = format!("expand_memory/{}", block.name);
+        if !filter.is_empty() && !filter.iter().any(|f| id.contains(f.as_str())) {
             continue;
         }
         let tokens = inputs::input(&all, &block.name);
@@ -44,8 +45,7 @@ fn main() {
             black_box(expand::expand(input));
         });
         println!(
-            "expand_memory/{}: peak {:.1} MiB live, {:.1} MiB allocated in {} allocations",
-            block.name,
+            "{id}: peak {:.1} MiB live, {:.1} MiB allocated in {} allocations",
             info.bytes_max as f64 / (1024.0 * 1024.0),
             info.bytes_total as f64 / (1024.0 * 1024.0),
             info.count_total

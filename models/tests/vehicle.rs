@@ -133,7 +133,7 @@ fn each_bogie_block_is_the_bogie() {
     let mut p = Vehicle::paper();
     p.h_fs = 0.0;
     p.k_pz = 0.0;
-    let mut rolling = p.clone();
+    let mut rolling = p;
     rolling.k_pz = Vehicle::paper().k_pz;
     let extra = 2.0 * rolling.k_pz * rolling.d_p * rolling.d_p * (p.lambda / p.a).powi(2);
     for v in [12.0, 30.0, 60.0] {

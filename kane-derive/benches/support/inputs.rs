@@ -61,12 +61,11 @@ pub fn blocks() -> Vec<Block> {
         let parsed = syn::parse_file(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
         for item in parsed.items {
             let syn::Item::Macro(m) = item else { continue };
-            if !m
-                .mac
+            if m.mac
                 .path
                 .segments
                 .last()
-                .is_some_and(|s| s.ident == "model")
+                .is_none_or(|s| s.ident != "model")
             {
                 continue;
             }
