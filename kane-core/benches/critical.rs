@@ -4,8 +4,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kane_core::analysis::{
-    CriticalSpeedOptions, DMatrix, characteristic_polynomial, critical_speed,
-    critical_speed_routh, eigenvalues, routh_stable, spectral_scale,
+    CriticalSpeedOptions, DMatrix, characteristic_polynomial, critical_speed, critical_speed_routh,
+    eigenvalues, routh_stable, spectral_scale,
 };
 use std::hint::black_box;
 
@@ -53,8 +53,12 @@ fn bench(c: &mut Criterion) {
     );
     let a = wheelset(46.0);
     let mut g = c.benchmark_group("critical_speed_pieces");
-    g.bench_function("state_matrix", |b| b.iter(|| black_box(wheelset(black_box(46.0)))));
-    g.bench_function("eigenvalues", |b| b.iter(|| black_box(eigenvalues(black_box(&a)))));
+    g.bench_function("state_matrix", |b| {
+        b.iter(|| black_box(wheelset(black_box(46.0))))
+    });
+    g.bench_function("eigenvalues", |b| {
+        b.iter(|| black_box(eigenvalues(black_box(&a))))
+    });
     g.bench_function("spectral_scale", |b| {
         b.iter(|| black_box(spectral_scale(black_box(&a))))
     });

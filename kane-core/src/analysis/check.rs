@@ -56,12 +56,22 @@ pub(crate) fn finite_scalar(x: f64, what: &str) -> Result<()> {
 
 /// Largest absolute entry.
 pub(crate) fn max_abs(a: &DMatrix<f64>) -> f64 {
+    max_abs_of(a.as_slice())
+}
+
+/// Largest absolute value in a slice.
+pub(crate) fn max_abs_of(a: &[f64]) -> f64 {
     a.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
 /// Frobenius norm, computed without overflow for entries up to `f64::MAX`.
 pub(crate) fn frobenius(a: &DMatrix<f64>) -> f64 {
-    let m = max_abs(a);
+    frobenius_of(a.as_slice())
+}
+
+/// The Frobenius norm of the entries in a slice, as [`frobenius`].
+pub(crate) fn frobenius_of(a: &[f64]) -> f64 {
+    let m = max_abs_of(a);
     if m == 0.0 || !m.is_finite() {
         return m;
     }

@@ -2,18 +2,29 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix};
 
 use super::error::{AnalysisError, Result};
-use super::modes::{leading_eigenvalue, max_real_part};
+use super::kernel::Work;
+use super::modes::max_real_part;
 use super::options::{CriticalSpeedOptions, Crossing, Direction};
-use super::scale::spectral_scale;
-use super::search::{first_change, refine};
+use super::search::{Sample, first_change};
 
-/// The verdict of the eigenvalue route: is the largest real part above the threshold?
-fn unstable_by_eigenvalues(a: &DMatrix<f64>, opts: &CriticalSpeedOptions) -> Result<bool> {
-    let sigma = opts.tolerance.threshold(spectral_scale(a)?);
-    Ok(max_real_part(a)? > sigma)
+/// The verdict of the eigenvalue route at one speed, and its margin: the largest real
+/// part of the eigenvalues minus the threshold, `g(v) - σ(v)`.
+/// Also returns the leading eigenvalue.
+fn sample_by_eigenvalues(
+    work: &mut Work,
+    a: &DMatrix<f64>,
+    opts: &CriticalSpeedOptions,
+) -> Result<(Sample, Complex<f64>)> {
+    let (leading, scale) = work.leading_eigenvalue(a)?;
+    let margin = leading.re - opts.tolerance.threshold(scale);
+    let sample = Sample {
+        unstable: margin > 0.0,
+        margin,
+    };
+    Ok((sample, leading))
 }
 
 /// The stability margins at both ends, for a [`AnalysisError::NoCrossing`] report (NaN
@@ -43,13 +54,24 @@ pub(crate) fn no_crossing(
 /// eigenvalues exceeds the threshold `σ` of `opts.tolerance` (by default `1e-10` times
 /// the [`spectral_scale`](super::spectral_scale) of `A(v)`): roots within `σ` of the
 /// imaginary axis count as not growing, so a marginally stable, conservative system is
-/// stable. The verdict is evaluated at `opts.samples` equally spaced speeds from `lo`
-/// up; the first interval where it changes is bisected until narrower than
-/// `opts.rel_tol` times the speed. The [`Crossing`] reports the midpoint of that
-/// bracket and the critical eigenvalue: the leading one at the unstable end of the
-/// bracket bisected further, to adjacent floats, where the crossing root has just passed
-/// the threshold and so lies above every marginal root (its frequency is 0 for a real
-/// root).
+/// stable. The eigenvalues come from the balanced matrix, reduced to Hessenberg form
+/// and iterated by the Francis double-shift QR (EISPACK's `hqr`, into reused buffers;
+/// nalgebra's Schur decomposition if it does not converge).
+///
+/// The search works on the continuous margin `g(v) - σ(v)`, whose sign is the
+/// verdict. It is evaluated at `opts.samples` equally spaced speeds from `lo` up until
+/// the verdict differs from the one at `lo`; whenever the parabola through the last
+/// three margins has its extremum between them on the other side of zero, the margin
+/// is evaluated there too, which finds a narrow window between samples that the
+/// margin's curvature announces (a window that gives no such hint is missed: see
+/// [`CriticalSpeedOptions::samples`]). The first bracket of a change is then narrowed
+/// by the ITP method (inverse quadratic interpolation of the margin, truncated and
+/// projected towards the midpoint: superlinear on a smooth margin, never more than
+/// one step more than bisection) until narrower than `opts.rel_tol` times its upper
+/// end. The [`Crossing`] reports the midpoint of that bracket and the critical
+/// eigenvalue: the leading one at the bracket's unstable end, where the crossing root
+/// has passed the threshold and so lies above every marginal root (its frequency is 0
+/// for a real root).
 ///
 /// Errors: `lo <= 0` gives [`AnalysisError::NonPositiveSpeed`], `hi <= lo` (or a
 /// non-finite end) [`AnalysisError::BadInterval`], no change of verdict
@@ -75,21 +97,27 @@ where
     F: FnMut(f64) -> Result<DMatrix<f64>>,
 {
     opts.validate(lo, hi)?;
-    let bracket = {
-        let mut unstable = |v: f64| unstable_by_eigenvalues(&state_at(v)?, opts);
-        first_change(lo, hi, opts, &mut unstable)?
-    };
+    let mut work = Work::new();
+    // The leading eigenvalue at the latest unstable speed: usually the bracket's
+    // unstable end, which then needs no evaluation more.
+    let mut last_unstable = None;
+    let bracket = first_change(lo, hi, opts, &mut |v| {
+        let (sample, leading) = sample_by_eigenvalues(&mut work, &state_at(v)?, opts)?;
+        if sample.unstable {
+            last_unstable = Some((v, leading));
+        }
+        Ok(sample)
+    })?;
     let Some(bracket) = bracket else {
         return Err(no_crossing(&mut state_at, lo, hi));
     };
-    let fine = {
-        let mut unstable = |v: f64| unstable_by_eigenvalues(&state_at(v)?, opts);
-        refine(&bracket, &mut unstable)?
+    let end = bracket.unstable_end();
+    let eigenvalue = match last_unstable {
+        Some((v, leading)) if v == end => leading,
+        _ => sample_by_eigenvalues(&mut work, &state_at(end)?, opts)?.1,
     };
-    let eigenvalue = leading_eigenvalue(&state_at(fine.unstable_end())?)?;
-    let speed = bracket.mid();
     Ok(Crossing {
-        speed,
+        speed: bracket.mid(),
         bracket: (bracket.lo, bracket.hi),
         direction: if bracket.unstable_lo {
             Direction::BecomesStable

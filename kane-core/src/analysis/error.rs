@@ -18,7 +18,8 @@ pub enum AnalysisError {
         /// Upper end.
         hi: f64,
     },
-    /// The stability verdict is the same at every sample of the search interval.
+    /// The stability verdict is the same at every speed of the search interval that
+    /// was evaluated.
     NoCrossing {
         /// Lower end of the interval.
         lo: f64,
@@ -54,7 +55,8 @@ pub enum AnalysisError {
         /// Size of the matrix.
         size: usize,
     },
-    /// An iteration (bisection, inverse iteration) did not reach its tolerance.
+    /// An iteration (the root finder of a critical-speed search, inverse iteration)
+    /// did not reach its tolerance.
     NotConverged {
         /// Which iteration and how far it got.
         what: String,

@@ -8,7 +8,7 @@
 //! [`mode_shape`]s, and finds the speed at which stability changes by two independent
 //! routes:
 //!
-//! * [`critical_speed`]: from the eigenvalues (real Schur decomposition);
+//! * [`critical_speed`]: from the eigenvalues (Hessenberg QR iteration);
 //! * [`critical_speed_routh`]: from the [`characteristic_polynomial`] (Hessenberg
 //!   reduction and La Budde's recurrence, no eigenvalue solver) by the Routh–Hurwitz
 //!   criterion ([`hurwitz_determinants`], [`routh_stable`]).
@@ -29,6 +29,11 @@
 //! what makes a marginally stable, conservative system (a rolling disc above its
 //! critical speed, whose computed real parts are `±1e-15` noise) come out stable.
 //!
+//! Both searches scan a continuous stability margin whose sign is that verdict at
+//! [`CriticalSpeedOptions::samples`] speeds (16 by default) from the lower end up, and
+//! narrow the first change by the ITP root finder, with reused buffers: after the
+//! first speed, an evaluation allocates nothing beyond the matrix `state_at` returns.
+//!
 //! ```
 //! use kane_core::analysis::{CriticalSpeedOptions, DMatrix, Direction, critical_speed,
 //!     critical_speed_routh};
@@ -45,6 +50,7 @@ mod charpoly;
 mod check;
 mod critical;
 mod error;
+mod kernel;
 mod modes;
 mod options;
 mod roots;

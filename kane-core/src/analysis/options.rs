@@ -57,22 +57,31 @@ impl Tolerance {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CriticalSpeedOptions {
     /// Number of equally spaced speeds scanned in `[lo, hi]`, both ends included
-    /// (at least 2; default 200). A change of stability between two samples and back
-    /// is not seen: use enough samples for the model.
+    /// (at least 2; default 16). The scan stops at the first sample whose verdict
+    /// differs from the verdict at `lo`, so a crossing near `lo` costs few samples. A
+    /// window of the other verdict that lies strictly between two samples is found
+    /// only when the stability margin hints at it (see
+    /// [`critical_speed`](super::critical_speed)); otherwise it is missed, and the
+    /// search reports the next change it sees (or [`AnalysisError::NoCrossing`]). Use
+    /// more samples for a model with narrow windows of stability or instability.
     pub samples: usize,
     /// The stability threshold on real parts (default `Relative(1e-10)`).
     pub tolerance: Tolerance,
-    /// Bisection stops when the bracket is narrower than `rel_tol` times the speed
-    /// (default `1e-10`; values below machine epsilon stop at adjacent floats).
+    /// The root finder stops when the bracket is narrower than `rel_tol` times its
+    /// upper end (default `1e-10`; values below machine epsilon stop at adjacent
+    /// floats).
     pub rel_tol: f64,
-    /// Bisection steps at most before [`AnalysisError::NotConverged`] (default 200).
+    /// Root-finding steps at most before [`AnalysisError::NotConverged`] (default
+    /// 200). The ITP root finder takes at most one step more than bisection would:
+    /// `log2(spacing / (rel_tol · speed)) + 1` steps for a sample spacing `spacing`,
+    /// about 35 with the defaults, and usually 5 to 8 on a smooth margin.
     pub max_bisections: usize,
 }
 
 impl Default for CriticalSpeedOptions {
     fn default() -> CriticalSpeedOptions {
         CriticalSpeedOptions {
-            samples: 200,
+            samples: 16,
             tolerance: Tolerance::default(),
             rel_tol: 1e-10,
             max_bisections: 200,
@@ -119,16 +128,17 @@ pub enum Direction {
 /// A change of stability found by a critical-speed search.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Crossing {
-    /// The critical speed: the midpoint of the final bisection bracket.
+    /// The critical speed: the midpoint of the final bracket.
     pub speed: f64,
-    /// The final bisection bracket `(lower, upper)`.
+    /// The final bracket `(lower, upper)` of the change of verdict, narrower than
+    /// `rel_tol` times `upper`.
     pub bracket: (f64, f64),
     /// Which way stability changes.
     pub direction: Direction,
     /// Frequency in hertz of the critical root, `|Im λ| / 2π`: 0 when a real root
     /// crosses (a divergence), positive at a Hopf (flutter) crossing.
     pub frequency_hz: f64,
-    /// The critical root `λ` at the critical speed (of a pair, the one with `Im λ ≥ 0`),
-    /// on the threshold line: `Re λ ≈ σ`.
+    /// The critical root `λ` at the unstable end of the bracket (of a pair, the one
+    /// with `Im λ ≥ 0`), on the threshold line: `Re λ ≈ σ`.
     pub eigenvalue: Complex<f64>,
 }

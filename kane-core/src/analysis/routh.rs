@@ -4,14 +4,12 @@ use std::f64::consts::PI;
 
 use nalgebra::{Complex, DMatrix};
 
-use super::charpoly::characteristic_polynomial;
-use super::check;
 use super::critical::no_crossing;
 use super::error::{AnalysisError, Result};
+use super::kernel::{Routh, Work, routh, shift_monic};
 use super::options::{CriticalSpeedOptions, Crossing, Direction};
 use super::roots::roots;
-use super::scale::spectral_scale;
-use super::search::{first_change, refine};
+use super::search::{Sample, first_change};
 
 /// `coeffs / coeffs[0]`, checked: non-empty, finite, leading coefficient non-zero.
 fn monic(coeffs: &[f64]) -> Result<Vec<f64>> {
@@ -75,86 +73,6 @@ pub fn hurwitz_determinants(coeffs: &[f64]) -> Result<Vec<f64>> {
     Ok(d)
 }
 
-/// A polynomial moved to the variable `z = (s - σ) / ρ`.
-struct Shifted {
-    /// Monic coefficients of `p(ρ z + σ) / ρ^n`, descending.
-    q: Vec<f64>,
-    /// The power-of-two scale `ρ`.
-    rho: f64,
-}
-
-impl Shifted {
-    fn stable(&self) -> bool {
-        routh_positive(&self.q)
-    }
-}
-
-/// Whether the first column of the Routh array of `q` (descending, `q[0] > 0`) is
-/// positive, which holds exactly when every Hurwitz determinant is (the first column is
-/// `Δ_1, Δ_2/Δ_1, Δ_3/Δ_2, ...`). The rows are Routh's rule, the Euclidean algorithm on
-/// the even and odd parts of `q`, stopping at the first non-positive pivot, so only
-/// positive numbers are divided by.
-fn routh_positive(q: &[f64]) -> bool {
-    let n = q.len() - 1;
-    let mut prev: Vec<f64> = q.iter().step_by(2).copied().collect();
-    let mut cur: Vec<f64> = q.iter().skip(1).step_by(2).copied().collect();
-    for _ in 1..=n {
-        let Some(&pivot) = cur.first() else {
-            return false;
-        };
-        if !(pivot > 0.0 && pivot.is_finite()) {
-            return false;
-        }
-        let ratio = prev[0] / pivot;
-        let next: Vec<f64> = (0..prev.len().saturating_sub(1))
-            .map(|j| prev[j + 1] - ratio * cur.get(j + 1).copied().unwrap_or(0.0))
-            .collect();
-        prev = cur;
-        cur = next;
-    }
-    true
-}
-
-/// `p(ρ z + σ) / ρ^n` for a power of two `ρ` near the root bound `max |a_k|^(1/k)` of
-/// the monic `p` (and near `|σ|`), so that the roots are of order one and the Routh
-/// array neither overflows nor underflows: scaling by `ρ` is exact.
-fn shift(coeffs: &[f64], sigma: f64) -> Result<Shifted> {
-    check::finite_scalar(sigma, "stability threshold")?;
-    let b = monic(coeffs)?;
-    let n = b.len() - 1;
-    let bound = b
-        .iter()
-        .enumerate()
-        .skip(1)
-        .map(|(k, c)| c.abs().powf(1.0 / k as f64))
-        .fold(sigma.abs(), f64::max);
-    let rho = check::pow2_near(bound);
-    let mut power = 1.0;
-    let mut q: Vec<f64> = b
-        .iter()
-        .map(|c| {
-            let x = c / power;
-            power *= rho;
-            x
-        })
-        .collect();
-    // Taylor shift z -> z + σ/ρ by repeated synthetic division.
-    let tau = sigma / rho;
-    if tau != 0.0 {
-        for i in 0..n {
-            for j in 1..=n - i {
-                q[j] += tau * q[j - 1];
-            }
-        }
-    }
-    if q.iter().any(|c| !c.is_finite()) {
-        return Err(AnalysisError::NotFinite {
-            what: "scaled, shifted polynomial coefficients overflow".into(),
-        });
-    }
-    Ok(Shifted { q, rho })
-}
-
 /// Whether every root of `a_0 s^n + ... + a_n` (`coeffs` descending) has real part
 /// below `tol` (an absolute threshold in the units of `s`; `0` is the classical strict
 /// test), by the Routh–Hurwitz criterion.
@@ -179,34 +97,91 @@ fn shift(coeffs: &[f64], sigma: f64) -> Result<Shifted> {
 /// assert!(!routh_stable(&[1.0, 0.0, 0.0, 0.0, 1.0], 1e-9).unwrap()); // s^4 + 1
 /// ```
 pub fn routh_stable(coeffs: &[f64], tol: f64) -> Result<bool> {
-    Ok(shift(coeffs, tol)?.stable())
+    let mut q = monic(coeffs)?;
+    shift_monic(&mut q, tol)?;
+    let mut rows = [vec![0.0; q.len()], vec![0.0; q.len()], vec![0.0; q.len()]];
+    Ok(routh(&q, &mut rows, None).stable)
 }
 
-/// The Routh–Hurwitz verdict at one speed: the threshold and the shifted polynomial.
-fn shifted_at(a: &DMatrix<f64>, opts: &CriticalSpeedOptions) -> Result<(f64, Shifted)> {
-    let sigma = opts.tolerance.threshold(spectral_scale(a)?);
-    let p = characteristic_polynomial(a)?;
-    Ok((sigma, shift(&p, sigma)?))
+/// The Routh–Hurwitz verdict at one speed and its margin: the deciding Routh pivot
+/// of the shifted polynomial `q` left in `work.q` (see [`Routh`]). `hint` is the index
+/// of the failing pivot at the last unstable speed, so that near a crossing the same
+/// pivot is the margin on both sides.
+fn sample_by_routh(
+    work: &mut Work,
+    a: &DMatrix<f64>,
+    opts: &CriticalSpeedOptions,
+    hint: &mut Option<usize>,
+) -> Result<(Sample, f64, f64)> {
+    let scale = work.charpoly(a)?;
+    let sigma = opts.tolerance.threshold(scale);
+    let rho = work.shift(sigma)?;
+    let r: Routh = work.routh(*hint);
+    if !r.stable {
+        *hint = Some(r.index);
+    }
+    let sample = Sample {
+        unstable: !r.stable,
+        margin: r.value,
+    };
+    Ok((sample, sigma, rho))
 }
 
-/// The frequency `ω` (rad/s) of the critical pair `σ ± iω` at a Hopf crossing: of the
-/// roots of the shifted, scaled polynomial `q` (Aberth–Ehrlich iteration), the one
-/// nearest the imaginary axis is the critical one, and `ω = ρ |Im z|`.
+/// The Routh route's evaluations, and what the report needs from the latest stable and
+/// unstable speeds (usually the ends of the final bracket, which then need no
+/// evaluation more).
+#[derive(Default)]
+struct Memo {
+    work: Work,
+    /// The failing pivot's index at the latest unstable speed.
+    hint: Option<usize>,
+    /// The latest stable speed and the constant coefficient of `q` there.
+    stable: (f64, f64),
+    /// The latest unstable speed, with `σ` and `ρ` there.
+    unstable: (f64, f64, f64),
+    /// `q` at the latest unstable speed.
+    q_unstable: Vec<f64>,
+}
+
+impl Memo {
+    fn evaluate(
+        &mut self,
+        a: &DMatrix<f64>,
+        v: f64,
+        opts: &CriticalSpeedOptions,
+    ) -> Result<Sample> {
+        let (sample, sigma, rho) = sample_by_routh(&mut self.work, a, opts, &mut self.hint)?;
+        if sample.unstable {
+            self.unstable = (v, sigma, rho);
+            self.q_unstable.clone_from(&self.work.q);
+        } else {
+            self.stable = (v, self.work.q.last().copied().unwrap_or(1.0));
+        }
+        Ok(sample)
+    }
+}
+
+/// The frequency `ω` (rad/s) of the critical pair `σ ± iω` at a Hopf crossing, from
+/// the shifted, scaled polynomial `q(z) = p(ρ z + σ) / ρ^n` at the unstable end of the
+/// final bracket: of its roots (Aberth–Ehrlich iteration), the one of largest real
+/// part is the critical one (it has just reached `Re z = 0`; any marginal pair sits at
+/// `Re z = -σ/ρ`, every other root to the left of the axis too, as at the stable end),
+/// and `ω = ρ |Im z|`.
 ///
 /// (The Routh-array formula `(ω/ρ)^2 = q_n Δ_{n-3} / Δ_{n-2}` is exact where
 /// `Δ_{n-1} = 0` but ill-conditioned next to other marginal pairs: they make `Δ_{n-2}`
 /// as small as the perturbation of the crossing; with two marginal pairs it was off by
 /// more than ten percent across a bracket of relative width `1e-10`.)
-fn hopf_frequency(s: &Shifted) -> Option<f64> {
-    let z = roots(&s.q)?;
-    let critical = z.iter().min_by(|a, b| a.re.abs().total_cmp(&b.re.abs()))?;
-    Some(s.rho * critical.im.abs())
+fn hopf_frequency(q: &[f64], rho: f64) -> Option<f64> {
+    let z = roots(q)?;
+    let critical = z.iter().max_by(|a, b| a.re.total_cmp(&b.re))?;
+    Some(rho * critical.im.abs())
 }
 
 /// The speed in `[lo, hi]` at which `x' = A(v) x` changes stability, found from the
 /// characteristic polynomial of `A(v) = state_at(v)` by the Routh–Hurwitz criterion,
 /// without the eigenvalue solver: the counterpart of [`critical_speed`](super::critical_speed),
-/// with the same options, grid, bisection and verdict.
+/// with the same options, scan, root finder and verdict.
 ///
 /// The verdict at a speed is *unstable* unless every root has real part below the
 /// threshold `σ` of `opts.tolerance` (relative to the
@@ -214,16 +189,23 @@ fn hopf_frequency(s: &Shifted) -> Option<f64> {
 /// that is, unless [`routh_stable`]`(p, σ)`. So a marginally stable, conservative system,
 /// whose unshifted Hurwitz determinants are 0 up to rounding, is stable here too.
 ///
+/// The continuous margin that the scan and the root finder work on is a pivot of the
+/// Routh array of the shifted polynomial `q(z) = p(ρ z + σ) / ρ^n` (the first column,
+/// `Δ_1, Δ_2/Δ_1, ..., Δ_n/Δ_{n-1} = q_n`), its sign taken from the verdict: where
+/// the verdict is unstable, the first non-positive pivot; where stable, the pivot
+/// that failed at the latest unstable speed (before any, the smallest). At a Hopf
+/// crossing that is `Δ_{n-1}/Δ_{n-2}`, at a real root crossing `q_n`: both pass
+/// through zero smoothly, so the root finder converges as fast as on the eigenvalue
+/// route's margin.
+///
 /// The [`Crossing`] reports the critical root on the threshold line, `σ + iω`, found
-/// from the polynomial alone. The final bracket is bisected further, to adjacent floats,
-/// so that the critical pair of the shifted polynomial `q(z) = p(ρ z + σ) / ρ^n` lies on
-/// the imaginary axis to rounding, well apart from any marginal pair (which sits at
-/// `Re z = -σ/ρ`). If the constant coefficient of `q` changes sign across that bracket,
-/// a real root crosses and `ω = 0`. Otherwise it is a Hopf crossing: the roots of `q`
-/// at the unstable end are computed by the Aberth–Ehrlich iteration (a polynomial root
-/// finder, not the matrix eigenvalue solver), and `ω = ρ |Im z|` for the root nearest
-/// the axis. If that
-/// iteration fails, [`AnalysisError::NotConverged`] is returned.
+/// from the polynomial alone. If the constant coefficient of `q` differs in sign at the
+/// two ends of the final bracket, a real root crosses and `ω = 0`. Otherwise it is a
+/// Hopf crossing: the roots of `q` at the unstable end are computed by the
+/// Aberth–Ehrlich iteration (a polynomial root finder, not the matrix eigenvalue
+/// solver), and `ω = ρ |Im z|` for the root of largest real part, the crossing one (a
+/// marginal pair sits at `Re z = -σ/ρ`, well to its left). If that iteration fails,
+/// [`AnalysisError::NotConverged`] is returned.
 ///
 /// [`AnalysisError::NoCrossing`] reports the eigenvalue margins at both ends for
 /// diagnosis (the only use of the eigenvalue solver here; NaN if it fails).
@@ -237,25 +219,23 @@ where
     F: FnMut(f64) -> Result<DMatrix<f64>>,
 {
     opts.validate(lo, hi)?;
-    let bracket = {
-        let mut unstable = |v: f64| Ok(!shifted_at(&state_at(v)?, opts)?.1.stable());
-        first_change(lo, hi, opts, &mut unstable)?
-    };
+    let mut memo = Memo::default();
+    let bracket = first_change(lo, hi, opts, &mut |v| memo.evaluate(&state_at(v)?, v, opts))?;
     let Some(bracket) = bracket else {
         return Err(no_crossing(&mut state_at, lo, hi));
     };
     let speed = bracket.mid();
-    let fine = {
-        let mut unstable = |v: f64| Ok(!shifted_at(&state_at(v)?, opts)?.1.stable());
-        refine(&bracket, &mut unstable)?
-    };
-    let constant = |s: &Shifted| s.q.last().copied().unwrap_or(1.0);
-    let (_, stable) = shifted_at(&state_at(fine.stable_end())?, opts)?;
-    let (sigma, unstable) = shifted_at(&state_at(fine.unstable_end())?, opts)?;
-    let omega = if (constant(&stable) > 0.0) != (constant(&unstable) > 0.0) {
+    for end in [bracket.stable_end(), bracket.unstable_end()] {
+        if memo.stable.0 != end && memo.unstable.0 != end {
+            memo.evaluate(&state_at(end)?, end, opts)?;
+        }
+    }
+    let (_, sigma, rho) = memo.unstable;
+    let constant = memo.q_unstable.last().copied().unwrap_or(1.0);
+    let omega = if (memo.stable.1 > 0.0) != (constant > 0.0) {
         0.0
     } else {
-        hopf_frequency(&unstable).ok_or_else(|| AnalysisError::NotConverged {
+        hopf_frequency(&memo.q_unstable, rho).ok_or_else(|| AnalysisError::NotConverged {
             what: format!("roots of the characteristic polynomial at the critical speed {speed}"),
         })?
     };

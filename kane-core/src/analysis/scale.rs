@@ -14,8 +14,18 @@ const MAX_SWEEPS: usize = 64;
 /// stiffnesses of `1e7` next to lengths of `1e-2`, get eigenvalues and characteristic
 /// coefficients of much better accuracy from the balanced matrix.
 pub(crate) fn balance(a: &DMatrix<f64>) -> DMatrix<f64> {
-    let n = a.nrows();
     let mut b = a.clone();
+    if balance_in_place(b.as_mut_slice(), a.nrows()) {
+        b
+    } else {
+        a.clone()
+    }
+}
+
+/// [`balance`] of the `n x n` column-major matrix `b`, in place. `false` (and `b`
+/// unusable) if an entry overflowed, in which case the caller uses the unbalanced
+/// matrix.
+pub(crate) fn balance_in_place(b: &mut [f64], n: usize) -> bool {
     for _ in 0..MAX_SWEEPS {
         let mut changed = false;
         for i in 0..n {
@@ -23,8 +33,8 @@ pub(crate) fn balance(a: &DMatrix<f64>) -> DMatrix<f64> {
             let mut r = 0.0;
             for j in 0..n {
                 if j != i {
-                    c += b[(j, i)].abs();
-                    r += b[(i, j)].abs();
+                    c += b[j + i * n].abs();
+                    r += b[i + j * n].abs();
                 }
             }
             if c == 0.0 || r == 0.0 || !(c + r).is_finite() {
@@ -48,8 +58,8 @@ pub(crate) fn balance(a: &DMatrix<f64>) -> DMatrix<f64> {
                 changed = true;
                 // Column i times f, row i divided by f.
                 for k in 0..n {
-                    b[(k, i)] *= f;
-                    b[(i, k)] /= f;
+                    b[k + i * n] *= f;
+                    b[i + k * n] /= f;
                 }
             }
         }
@@ -57,11 +67,7 @@ pub(crate) fn balance(a: &DMatrix<f64>) -> DMatrix<f64> {
             break;
         }
     }
-    if b.iter().all(|x| x.is_finite()) {
-        b
-    } else {
-        a.clone()
-    }
+    b.iter().all(|x| x.is_finite())
 }
 
 /// The spectral scale of a square matrix `A`: the Frobenius norm of its balanced form
