@@ -10,8 +10,10 @@ use super::kernel::Work;
 ///
 /// Computed independently of the eigenvalue solver: `A` is balanced (a diagonal
 /// similarity by powers of two), scaled by a power of two `ρ` near its Frobenius norm,
-/// reduced to upper Hessenberg form `H` by Householder reflections (backward stable), and `det(s I - H)` is expanded by La Budde's
-/// recurrence (O(n^3), no divisions); the coefficients are scaled back by `ρ^k`, exactly.
+/// reduced to upper Hessenberg form `H` by Householder reflections (backward stable),
+/// and `det(s I - H)` is expanded by La Budde's recurrence (O(n^3), no divisions); the
+/// coefficients are scaled back by `ρ^k`, exactly. The work is done in reused buffers
+/// (the critical-speed search evaluates it without allocating).
 /// Each coefficient `a_k` then has an error of a modest multiple of `ε · e_k`, where
 /// `e_k` is the `k`-th elementary symmetric function of the eigenvalue moduli (the
 /// coefficient of `∏ (s + |λ_i|)`), which is fine for `n` up to a few tens unless the

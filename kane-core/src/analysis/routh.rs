@@ -50,7 +50,8 @@ fn minors(b: &[f64]) -> Vec<f64> {
 }
 
 /// The Hurwitz determinants `Δ_1, ..., Δ_n` of `a_0 s^n + a_1 s^{n-1} + ... + a_n`
-/// (`coeffs` in descending powers, as [`characteristic_polynomial`] gives them): the
+/// (`coeffs` in descending powers, as
+/// [`characteristic_polynomial`](super::characteristic_polynomial) gives them): the
 /// leading principal minors of the Hurwitz matrix `H_ij = a_{2j-i}` (1-based, `a_k = 0`
 /// outside `0..=n`), after dividing every coefficient by `a_0` (so `a_0 = 1 > 0`).
 /// All roots have negative real parts if and only if every `Δ_k > 0`. Each minor is an
