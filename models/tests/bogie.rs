@@ -150,3 +150,38 @@ fn onset_mode_names_an_unknown_state() {
     let e = onset_mode(&b, &crossing, &["lead_z"]).unwrap_err();
     assert!(e.to_string().contains("`lead_z` is not a state"), "{e}");
 }
+
+/// The Routh route on the bogie's twelve states: its margin changes pivot during the
+/// search (a second pair is unstable at the upper scan samples), the root finder
+/// restarts on the new pivot instead of falling back to bisection, and the hunting
+/// frequency from the polynomial's roots matches the eigenvalue route's.
+#[test]
+fn the_routh_route_needs_few_evaluations_on_the_bogie() {
+    use kane::core::analysis::{CriticalSpeedOptions, critical_speed, critical_speed_routh};
+    let b = Bogie::paper();
+    let opts = CriticalSpeedOptions::default();
+    let mut evals = [0usize; 2];
+    let eig = critical_speed(
+        |v| {
+            evals[0] += 1;
+            b.state_matrix_dyn(v)
+        },
+        5.0,
+        150.0,
+        &opts,
+    )
+    .unwrap();
+    let routh = critical_speed_routh(
+        |v| {
+            evals[1] += 1;
+            b.state_matrix_dyn(v)
+        },
+        5.0,
+        150.0,
+        &opts,
+    )
+    .unwrap();
+    assert!(evals[0] <= 16 && evals[1] <= 20, "evaluations {evals:?}");
+    assert!((eig.speed - routh.speed).abs() < 1e-10 * eig.speed);
+    assert!((eig.frequency_hz - routh.frequency_hz).abs() < 1e-8 * eig.frequency_hz);
+}

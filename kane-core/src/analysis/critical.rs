@@ -23,6 +23,7 @@ fn sample_by_eigenvalues(
     let sample = Sample {
         unstable: margin > 0.0,
         margin,
+        kind: 0,
     };
     Ok((sample, leading))
 }

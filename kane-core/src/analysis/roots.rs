@@ -7,15 +7,19 @@ use nalgebra::Complex;
 /// Sweeps of the iteration at most.
 const MAX_SWEEPS: usize = 500;
 
-/// `p(z)` and `p'(z)` by Horner's rule, `p` descending.
-fn eval(p: &[f64], z: Complex<f64>) -> (Complex<f64>, Complex<f64>) {
+/// `p(z)` and `p'(z)` by Horner's rule, `p` descending, with the running error bound
+/// of the evaluation: `|computed p(z) - p(z)| <= eps * bound` (Higham, ch. 5).
+fn eval(p: &[f64], z: Complex<f64>) -> (Complex<f64>, Complex<f64>, f64) {
     let mut v = Complex::new(0.0, 0.0);
     let mut d = Complex::new(0.0, 0.0);
+    let r = z.norm();
+    let mut bound = 0.0;
     for c in p {
         d = d * z + v;
         v = v * z + c;
+        bound = bound * r + v.norm();
     }
-    (v, d)
+    (v, d, bound)
 }
 
 fn finite(z: Complex<f64>) -> bool {
@@ -25,8 +29,11 @@ fn finite(z: Complex<f64>) -> bool {
 /// All `n` roots of the monic real polynomial `p` (descending, `p[0] = 1`, degree `n`),
 /// whose roots are of order one (the caller scales the variable). Simultaneous
 /// Newton corrections with Aberth's repulsion term, from points on a circle; cubic
-/// convergence to simple roots, linear to clusters. `None` if the sweeps run out or
-/// the iteration breaks down.
+/// convergence to simple roots, linear to clusters. Each root stops when its residual is
+/// at the rounding level of its Horner evaluation or its step is below `4 eps`
+/// relative (without the residual test, roots of very different sizes stalled at
+/// rounding level for all 500 sweeps: 470 us on the bogie's degree-12 polynomial).
+/// `None` if the sweeps run out or the iteration breaks down.
 pub(crate) fn roots(p: &[f64]) -> Option<Vec<Complex<f64>>> {
     let n = p.len().checked_sub(1)?;
     // Start on a circle of the Cauchy-type radius, rotated off the real axis.
@@ -40,11 +47,18 @@ pub(crate) fn roots(p: &[f64]) -> Option<Vec<Complex<f64>>> {
     let mut z: Vec<Complex<f64>> = (0..n)
         .map(|k| Complex::from_polar(radius, 2.0 * PI * (k as f64 + 0.25) / n as f64 + 0.4))
         .collect();
+    // A root is done when its residual is at the rounding level of its evaluation (a
+    // backward-stable root: moving it cannot be told from noise) or its step is.
+    let mut done = vec![false; n];
     for _ in 0..MAX_SWEEPS {
         let mut biggest = 0.0_f64;
         for k in 0..n {
-            let (v, d) = eval(p, z[k]);
-            if v == Complex::new(0.0, 0.0) {
+            if done[k] {
+                continue;
+            }
+            let (v, d, bound) = eval(p, z[k]);
+            if v.norm() <= 8.0 * f64::EPSILON * bound {
+                done[k] = true;
                 continue;
             }
             let w = v / d;
@@ -64,12 +78,16 @@ pub(crate) fn roots(p: &[f64]) -> Option<Vec<Complex<f64>>> {
                 Complex::new(1e-8 * radius, 1e-8 * radius * (k + 1) as f64)
             };
             z[k] -= step;
-            biggest = biggest.max(step.norm() / z[k].norm().max(radius * 1e-3));
+            let relative = step.norm() / z[k].norm().max(radius * 1e-3);
+            if relative <= 4.0 * f64::EPSILON {
+                done[k] = true;
+            }
+            biggest = biggest.max(relative);
         }
         if !z.iter().all(|x| finite(*x)) {
             return None;
         }
-        if biggest <= 4.0 * f64::EPSILON {
+        if done.iter().all(|d| *d) || biggest <= 4.0 * f64::EPSILON {
             return Some(z);
         }
     }

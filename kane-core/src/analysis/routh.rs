@@ -124,6 +124,7 @@ fn sample_by_routh(
     let sample = Sample {
         unstable: !r.stable,
         margin: r.value,
+        kind: hint.unwrap_or(0),
     };
     Ok((sample, sigma, rho))
 }

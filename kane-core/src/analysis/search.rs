@@ -12,6 +12,10 @@ pub(crate) struct Sample {
     /// A margin that passes through zero where the verdict changes, continuously near a
     /// crossing; only its size is used, its sign is taken from the verdict.
     pub margin: f64,
+    /// Which quantity `margin` is (the Routh route's pivot index; 0 for the eigenvalue
+    /// route): margins of different kinds are not comparable, so the root finder
+    /// restarts its interpolation when the kind changes.
+    pub kind: usize,
 }
 
 impl Sample {
@@ -147,6 +151,12 @@ fn interpolate((a, ya): (f64, f64), (b, yb): (f64, f64), c: Option<(f64, f64)>) 
 /// superlinearly on a smooth margin and takes at most one step more than bisection
 /// would on any margin (in exact arithmetic), whatever its shape: kinks where the
 /// critical root changes, or jumps.
+///
+/// When a sample's margin is of another [`Sample::kind`] than the ends' (the Routh
+/// route's deciding pivot changed), the other end is evaluated again in the new kind and
+/// the schedule restarts on the current bracket, at most twice: interpolating between
+/// incomparable margins would otherwise use up the schedule's slack and leave plain
+/// bisection (38 evaluations instead of 16 on the bogie).
 fn itp(
     (mut a, mut ya): (f64, f64),
     (mut b, mut yb): (f64, f64),
@@ -155,6 +165,9 @@ fn itp(
     opts: &CriticalSpeedOptions,
     f: &mut dyn FnMut(f64) -> Result<Sample>,
 ) -> Result<Bracket> {
+    /// Restarts of the step schedule allowed (each may cost the steps of one bisection
+    /// of the bracket at that time, so the worst case stays bounded).
+    const RESTARTS: usize = 2;
     let done = |a: f64, b: f64| b - a <= opts.rel_tol * b;
     let bracket = |a: f64, b: f64| Bracket {
         lo: a,
@@ -163,11 +176,13 @@ fn itp(
     };
     // Half the target width, for the step schedule: a lower bound on rel_tol * b / 2.
     let eps = opts.rel_tol * a / 2.0;
-    let width0 = b - a;
-    let k1 = 0.01 / width0;
-    let halvings = (width0 / (2.0 * eps)).log2().ceil().max(0.0);
-    let n_max = halvings + 1.0;
-    for j in 0..opts.max_bisections {
+    let schedule = |w: f64| (0.01 / w, (w / (2.0 * eps)).log2().ceil().max(0.0) + 1.0);
+    let (mut k1, mut n_max) = schedule(b - a);
+    // The kind of margin at the ends, and the step count of the current schedule.
+    let mut kind = None;
+    let mut restarts = 0;
+    let mut j = 0usize;
+    for _ in 0..opts.max_bisections {
         if done(a, b) {
             return Ok(bracket(a, b));
         }
@@ -197,6 +212,9 @@ fn itp(
         };
         let x = if x > a && x < b { x } else { mid };
         let s = f(x)?;
+        j += 1;
+        let restart = kind.is_some_and(|k| k != s.kind) && restarts < RESTARTS;
+        kind = Some(s.kind);
         if s.unstable == ua {
             c = Some((a, ya));
             a = x;
@@ -205,6 +223,24 @@ fn itp(
             c = Some((b, yb));
             b = x;
             yb = s.signed();
+        }
+        if restart {
+            // A margin of another kind: the other end's margin is not comparable.
+            // Evaluate it again in the new kind and start the schedule again on the
+            // current bracket (if its verdict is the same, as it is at one speed).
+            restarts += 1;
+            let other = if s.unstable == ua { b } else { a };
+            let so = f(other)?;
+            if so.unstable != s.unstable && so.kind == s.kind {
+                if s.unstable == ua {
+                    yb = so.signed();
+                } else {
+                    ya = so.signed();
+                }
+                c = None;
+                j = 0;
+                (k1, n_max) = schedule(b - a);
+            }
         }
     }
     if done(a, b) {
