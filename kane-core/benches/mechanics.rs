@@ -27,9 +27,18 @@ fn report(n: usize) {
     lroots.extend(lin.damping.iter().flatten());
     lroots.extend(lin.stiffness.iter().flatten());
     let linear = cx.dag_size(&lroots);
+    let ops = |cx: &Context, r: &[kane_core::Id]| {
+        cx.to_rust_source(r, &|s| cx.name(s).to_string())
+            .map(|src| src.operations)
+            .unwrap_or(0)
+    };
     eprintln!(
-        "n-link n = {n}: nonlinear M and f {nonlinear} nodes, linear M, C, K {linear} nodes, \
-         context {} nodes",
+        "n-link n = {n}: nonlinear M and f {nonlinear} DAG nodes ({:.0} as trees, {} ops), \
+         linear M, C, K {linear} DAG nodes ({:.0} as trees, {} ops), context {} nodes",
+        cx.tree_size(&roots),
+        ops(&cx, &roots),
+        cx.tree_size(&lroots),
+        ops(&cx, &lroots),
         cx.len()
     );
 }

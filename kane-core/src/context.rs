@@ -714,9 +714,32 @@ impl Context {
         }
     }
 
-    /// Number of distinct nodes reachable from `roots` (the DAG size).
+    /// Number of distinct nodes reachable from `roots` (the DAG size: what is left
+    /// after common-subexpression elimination).
     pub fn dag_size(&self, roots: &[Id]) -> usize {
         self.topo_order(roots).len()
+    }
+
+    /// Number of nodes of `roots` written out as trees: each root's node count with
+    /// every use of a shared subexpression counted again (the size before
+    /// common-subexpression elimination; numeric coefficients of sums and exponents of
+    /// products are part of their node). A float: it can exceed `u64` for deep sharing.
+    pub fn tree_size(&self, roots: &[Id]) -> f64 {
+        let order = self.topo_order(roots);
+        let mut size: FxHashMap<Id, f64> = FxHashMap::default();
+        for id in order {
+            let s = 1.0
+                + self.nodes[id.index()]
+                    .node
+                    .children()
+                    .map(|c| size.get(&c).copied().unwrap_or(0.0))
+                    .sum::<f64>();
+            size.insert(id, s);
+        }
+        roots
+            .iter()
+            .map(|r| size.get(r).copied().unwrap_or(0.0))
+            .sum()
     }
 
     /// The symbols an expression depends on, sorted by name.

@@ -200,3 +200,18 @@ fn rust_code_shares_reciprocals() {
     assert_eq!(all.matches('/').count(), 3, "{all}");
     assert!(src.outputs[4].contains("/ z"), "{all}");
 }
+
+/// Tree size counts shared subexpressions once per use; DAG size once.
+#[test]
+fn tree_size_counts_every_use() {
+    let mut cx = Context::new();
+    let x = cx.symbol("x", Role::Parameter).unwrap();
+    let x = cx.sym(x);
+    let s = cx.sin(x); // 2 nodes
+    let sq = cx.mul(s, s); // sin(x)^2: one product node over sin(x)
+    let e = cx.add(sq, s); // sin(x)^2 + sin(x)
+    assert_eq!(cx.dag_size(&[e]), 4);
+    // e(1) + [sq(1) + sin(2)] + sin(2) = 6.
+    assert_eq!(cx.tree_size(&[e]), 6.0);
+    assert_eq!(cx.tree_size(&[e, e]), 12.0);
+}

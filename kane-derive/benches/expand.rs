@@ -36,7 +36,6 @@ use expand::expand;
 use kane_core::mechanics::Route;
 use kane_core::{Context, Id};
 use proc_macro2::TokenStream;
-use std::collections::HashMap;
 use std::hint::black_box;
 
 /// The models whose stages and sizes are reported, smallest first.
@@ -46,18 +45,6 @@ const GROWTH: [&str; 3] = ["Wheelset", "Bogie", "Vehicle"];
 fn lowered(tokens: &TokenStream) -> lower::Lowered {
     let decl: ast::ModelDecl = syn::parse2(tokens.clone()).expect("the model parses");
     lower::lower(decl).unwrap_or_else(|e| panic!("the model lowers: {e}"))
-}
-
-/// Nodes of `roots` written as trees: each root's node count with every use of a
-/// shared subexpression counted again (numeric coefficients of sums and exponents of
-/// products are part of their node).
-fn tree_nodes(cx: &Context, roots: &[Id]) -> f64 {
-    let mut size: HashMap<Id, f64> = HashMap::new();
-    for id in cx.topo_order(roots) {
-        let s = 1.0 + cx.node(id).children().map(|c| size[&c]).sum::<f64>();
-        size.insert(id, s);
-    }
-    roots.iter().map(|r| size[r]).sum()
 }
 
 /// One emitted set of expressions: trees, DAG, operations and `let`s of its Rust.
@@ -70,7 +57,7 @@ fn sizes(cx: &Context, what: &str, roots: &[Id]) -> String {
     format!(
         "{what}: {} entries, {:.0} tree nodes, {} DAG nodes, {} ops, {} lets",
         roots.len(),
-        tree_nodes(cx, roots),
+        cx.tree_size(roots),
         cx.dag_size(roots),
         src.operations,
         src.temporaries
