@@ -3,7 +3,7 @@
 //! (`allocation-counter`, which installs itself in this test binary only).
 
 use kane::__private::nalgebra::SVector;
-use models::Wheelset;
+use models::{Bogie, Wheelset};
 
 #[test]
 fn generated_functions_do_not_allocate() {
@@ -26,6 +26,17 @@ fn generated_functions_do_not_allocate() {
             let dx = w.linear_rhs(v, &s).unwrap();
             let nl = w.rhs(v, 0.5, &x).unwrap();
             std::hint::black_box((a, m, c, k, dx, nl));
+        }
+    });
+    assert_eq!(info.count_total, 0, "{info:?}");
+    // The bogie's twelve states and closed-form state matrix too.
+    let b = Bogie::paper();
+    let _ = b.state_matrix(40.0);
+    let info = allocation_counter::measure(|| {
+        for v in [20.0, 40.0] {
+            let a = b.state_matrix(v).unwrap();
+            let k = b.stiffness_matrix(v);
+            std::hint::black_box((a, k));
         }
     });
     assert_eq!(info.count_total, 0, "{info:?}");
