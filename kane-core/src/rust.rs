@@ -85,7 +85,8 @@ impl Context {
     /// Emit Rust source for `exprs`. `symbol` gives the source of each symbol's `f64`
     /// value (an atomic expression such as `p.a` or `x[3]`). Subexpressions made only of
     /// numbers are folded to literals. Temporaries are named `sin_psi` (a function of a
-    /// symbol) or `t<k>`, so symbol sources must not use those names.
+    /// symbol), `inv_V` (the shared reciprocal of a symbol) or `t<k>`, never the same as a
+    /// symbol's source text (a taken name moves on to the next free `t<k>`).
     pub fn to_rust_source(
         &self,
         exprs: &[Id],
@@ -134,6 +135,13 @@ impl Context {
             temporaries: 0,
             operations: 0,
         };
+        // A temporary must not shadow a symbol's own text (a bare name `inv_V` or `t0`).
+        for &id in &order {
+            if let Node::Sym(_) = self.nodes[id.index()].node {
+                let text = em.sym(id);
+                em.taken.insert(text);
+            }
+        }
         for &id in &order {
             if let Some(v) = self.fold_constant(id, &em.constant) {
                 em.constant.insert(id, v);
@@ -242,9 +250,20 @@ impl Emitter<'_> {
             }
             _ => None,
         };
-        let name = match readable {
+        self.fresh(readable)
+    }
+
+    /// `preferred` if free, else the first free `t<k>` from `k = temporaries`; taken.
+    fn fresh(&mut self, preferred: Option<String>) -> String {
+        let name = match preferred {
             Some(n) if !self.taken.contains(&n) => n,
-            _ => format!("t{}", self.temporaries),
+            _ => {
+                let mut k = self.temporaries;
+                while self.taken.contains(&format!("t{k}")) {
+                    k += 1;
+                }
+                format!("t{k}")
+            }
         };
         self.taken.insert(name.clone());
         name
@@ -260,11 +279,7 @@ impl Emitter<'_> {
             Node::Sym(s) => Some(format!("inv_{}", identifier(self.cx.name(*s)))),
             _ => self.names.get(&b).map(|n| format!("inv_{n}")),
         };
-        let name = match readable {
-            Some(n) if !self.taken.contains(&n) => n,
-            _ => format!("t{}", self.temporaries),
-        };
-        self.taken.insert(name.clone());
+        let name = self.fresh(readable);
         self.operations += 1;
         let _ = writeln!(self.bindings, "let {name} = 1.0 / {text};");
         self.temporaries += 1;

@@ -215,3 +215,27 @@ fn tree_size_counts_every_use() {
     assert_eq!(cx.tree_size(&[e]), 6.0);
     assert_eq!(cx.tree_size(&[e, e]), 12.0);
 }
+
+/// A temporary never takes a symbol's own name: with symbols called `inv_V` and `t0`,
+/// the reciprocal of `V` and the first temporary are named otherwise.
+#[test]
+fn temporaries_do_not_shadow_symbols() {
+    let mut cx = Context::new();
+    let syms: Vec<Symbol> = ["V", "inv_V", "t0", "x"]
+        .iter()
+        .map(|n| cx.symbol(n, Role::Parameter).unwrap())
+        .collect();
+    let [v, inv_v, t0, x] = [0, 1, 2, 3].map(|i| cx.sym(syms[i]));
+    let e1 = cx.div(x, v).unwrap();
+    let e2 = cx.div(inv_v, v).unwrap();
+    let s = cx.sin(x);
+    let sx = cx.add(s, t0);
+    let e3 = cx.mul(sx, sx);
+    let e4 = cx.add(sx, x);
+    let src = cx
+        .to_rust_source(&[e1, e2, e3, e4], &|s| cx.name(s).to_string())
+        .unwrap();
+    assert!(!src.bindings.contains("let inv_V ="), "{}", src.bindings);
+    assert!(!src.bindings.contains("let t0 ="), "{}", src.bindings);
+    assert!(src.bindings.contains("= 1.0 / V;"), "{}", src.bindings);
+}

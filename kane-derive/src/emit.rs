@@ -351,7 +351,7 @@ fn diagonal_state_entries(
 ) -> syn::Result<Option<Vec<Id>>> {
     let nu = forms.speeds.len();
     let diagonal = (0..nu).all(|i| (0..nu).all(|j| i == j || cx.is_zero(forms.mass[i][j])));
-    if !diagonal || (0..nu).any(|i| cx.is_zero(forms.mass[i][i])) {
+    if nu == 0 || !diagonal || (0..nu).any(|i| cx.is_zero(forms.mass[i][i])) {
         return Ok(None);
     }
     let mut entries = Vec::new();

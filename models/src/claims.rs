@@ -17,48 +17,84 @@ pub struct Verdict {
     pub detail: String,
 }
 
-/// The `(value, km/h)` points of a curve that have a critical speed.
-fn found(c: &Curve) -> Vec<(f64, f64)> {
+/// The `(value, km/h)` points of a curve; a value with no critical speed in the
+/// searched interval counts as `+inf` (stable up to its top), so it takes part in the
+/// trend checks instead of being skipped.
+fn points(c: &Curve) -> Vec<(f64, f64)> {
     c.points
         .iter()
-        .filter_map(|p| p.kmh().map(|k| (p.value, k)))
+        .map(|p| (p.value, p.kmh().unwrap_or(f64::INFINITY)))
         .collect()
 }
 
-/// Every step up (`sign = 1`) or down (`-1`), up to a relative 1e-9 of noise.
-fn monotone(pts: &[(f64, f64)], sign: f64) -> bool {
-    pts.len() >= 2
-        && pts
-            .windows(2)
-            .all(|w| sign * (w[1].1 - w[0].1) > -1e-9 * w[0].1)
+/// The finite speeds of `pts`.
+fn finite(pts: &[(f64, f64)]) -> impl Iterator<Item = f64> + '_ {
+    pts.iter().map(|p| p.1).filter(|v| v.is_finite())
 }
 
-/// Down to an interior minimum, then up.
+/// One step of a trend up (`sign = 1`) or down (`-1`), up to a relative 1e-9 of
+/// noise; `+inf` (no critical speed) is above every speed.
+fn step(prev: f64, next: f64, sign: f64) -> bool {
+    match (prev.is_finite(), next.is_finite()) {
+        (true, true) => sign * (next - prev) > -1e-9 * prev,
+        (false, false) => true,
+        (false, true) => sign < 0.0,
+        (true, false) => sign > 0.0,
+    }
+}
+
+/// Every step up (`sign = 1`) or down (`-1`), and the ends at least 0.1 % apart.
+fn monotone(pts: &[(f64, f64)], sign: f64) -> bool {
+    let (Some(first), Some(last)) = (pts.first(), pts.last()) else {
+        return false;
+    };
+    let moved = match (first.1.is_finite(), last.1.is_finite()) {
+        (true, true) => sign * (last.1 - first.1) > 1e-3 * first.1,
+        (a, b) => a != b,
+    };
+    pts.len() >= 2 && moved && pts.windows(2).all(|w| step(w[0].1, w[1].1, sign))
+}
+
+/// Down to an interior minimum, then up, the minimum at least 1 % below both ends.
 fn valley(pts: &[(f64, f64)]) -> bool {
-    let Some((i, _)) = pts
+    let Some((i, lo)) = pts
         .iter()
         .enumerate()
         .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
+        .map(|(i, p)| (i, p.1))
     else {
         return false;
     };
-    i > 0 && i + 1 < pts.len() && monotone(&pts[..=i], -1.0) && monotone(&pts[i..], 1.0)
+    let deep = |end: f64| !end.is_finite() || lo < 0.99 * end;
+    i > 0
+        && i + 1 < pts.len()
+        && deep(pts[0].1)
+        && deep(pts[pts.len() - 1].1)
+        && pts[..=i].windows(2).all(|w| step(w[0].1, w[1].1, -1.0))
+        && pts[i..].windows(2).all(|w| step(w[0].1, w[1].1, 1.0))
 }
 
-/// Total relative spread `(max - min) / min`.
+/// Total relative spread `(max - min) / min` of the finite speeds (infinite if any
+/// value has no critical speed).
 fn spread(pts: &[(f64, f64)]) -> f64 {
-    let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-    let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    if pts.iter().any(|p| !p.1.is_finite()) {
+        return f64::INFINITY;
+    }
+    let lo = finite(pts).fold(f64::INFINITY, f64::min);
+    let hi = finite(pts).fold(f64::NEG_INFINITY, f64::max);
     (hi - lo) / lo
 }
 
-/// The first value at which `a` rises above `b` (both curves over one range).
+/// The first value at which `a` rises above `b` after being at or below it (both
+/// curves over one range; no critical speed counts as above every speed).
 fn overtakes(a: &Curve, b: &Curve) -> Option<f64> {
-    a.points
-        .iter()
-        .zip(&b.points)
-        .find(|(p, q)| matches!((p.kmh(), q.kmh()), (Some(x), Some(y)) if x > y))
-        .map(|(p, _)| p.value)
+    let (pa, pb) = (points(a), points(b));
+    let below = pa.iter().zip(&pb).position(|(p, q)| p.1 <= q.1)?;
+    pa.iter()
+        .zip(&pb)
+        .skip(below)
+        .find(|(p, q)| p.1 > q.1)
+        .map(|(p, _)| p.0)
 }
 
 fn curve(fig: &Figure, m: WheelsetModel) -> Option<&Curve> {
@@ -83,18 +119,18 @@ pub fn check(figs: &[Figure]) -> Vec<Verdict> {
     };
     let shape = |parameter: &'static str, kind: &'static str| {
         move |f: &Figure, m: WheelsetModel| {
-            let pts = curve(f, m).map(found).unwrap_or_default();
+            let pts = curve(f, m).map(points).unwrap_or_default();
             let (first, last) = match (pts.first(), pts.last()) {
                 (Some(a), Some(b)) => (a.1, b.1),
-                _ => return (false, "no critical speed found".to_string()),
+                _ => return (false, "no curve".to_string()),
             };
             let ok = match kind {
                 "down" => monotone(&pts, -1.0),
-                "up" => monotone(&pts, 1.0) && last > first * 1.001,
+                "up" => monotone(&pts, 1.0),
                 "valley" => valley(&pts),
                 _ => spread(&pts) < 0.02,
             };
-            let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+            let lo = finite(&pts).fold(f64::INFINITY, f64::min);
             (
                 ok,
                 format!(
@@ -166,11 +202,10 @@ pub fn check(figs: &[Figure]) -> Vec<Verdict> {
     );
     let below_gd = |f: &Figure, m: WheelsetModel| match (curve(f, m), curve(f, gd)) {
         (Some(a), Some(b)) => {
-            let worse = a
-                .points
+            let worse = points(a)
                 .iter()
-                .zip(&b.points)
-                .filter(|(p, q)| matches!((p.kmh(), q.kmh()), (Some(x), Some(y)) if x > y))
+                .zip(&points(b))
+                .filter(|(p, q)| p.1 > q.1)
                 .count();
             (
                 worse == 0,

@@ -13,7 +13,7 @@
 //!
 //! - **Wheelsets and bogie frames**: [`BogieFrame`](crate::bogie::BogieFrame) as it
 //!   is (the Tu (2020) wheelsets with the paper's section 5 parameters at `+-l`,
-//!   `l = 1.28 m`, the primary lateral and yaw suspension acting at the frame centre,
+//!   `l = 1.28 m`, the primary lateral and yaw suspension acting at the frame's centre height,
 //!   frame mass `m_f = 2615 kg` and yaw inertia `I_f = 3067 kg m^2`), prefixed `front_`
 //!   and `rear_`; the two bogies share every wheel, creep and primary parameter.
 //! - **Frame roll** ([`RollingBogieFrame`]): a roll angle `phi_f` of each frame about

@@ -185,3 +185,57 @@ fn the_routh_route_needs_few_evaluations_on_the_bogie() {
     assert!((eig.speed - routh.speed).abs() < 1e-10 * eig.speed);
     assert!((eig.frequency_hz - routh.frequency_hz).abs() < 1e-8 * eig.frequency_hz);
 }
+
+/// The closed-form state matrices (diagonal mass matrix) have the spectrum of the
+/// state matrix assembled by the analysis runtime from the separately generated M, C,
+/// K with a general inverse: the two emission paths agree.
+#[test]
+fn closed_form_state_matrices_match_the_second_order_assembly() {
+    use kane::core::analysis::{DMatrix, eigenvalues, state_matrix_second_order};
+    fn check<const N: usize, const S: usize>(
+        a: kane::__private::nalgebra::SMatrix<f64, S, S>,
+        m: kane::__private::nalgebra::SMatrix<f64, N, N>,
+        c: kane::__private::nalgebra::SMatrix<f64, N, N>,
+        k: kane::__private::nalgebra::SMatrix<f64, N, N>,
+    ) {
+        let dy = |x: &[f64], n: usize| DMatrix::from_column_slice(n, n, x);
+        let assembled = state_matrix_second_order(
+            &dy(m.as_slice(), N),
+            &dy(c.as_slice(), N),
+            &dy(k.as_slice(), N),
+        )
+        .unwrap();
+        let mut e1 = eigenvalues(&dy(a.as_slice(), S)).unwrap();
+        let mut e2 = eigenvalues(&assembled).unwrap();
+        let key = |z: &kane::core::analysis::Complex<f64>| (z.re, z.im);
+        e1.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
+        e2.sort_by(|x, y| key(x).partial_cmp(&key(y)).unwrap());
+        let scale = e1.iter().map(|z| z.norm()).fold(1.0, f64::max);
+        for (x, y) in e1.iter().zip(&e2) {
+            assert!((x - y).norm() <= 1e-9 * scale, "{x} vs {y}");
+        }
+    }
+    let w = Wheelset::paper();
+    let b = Bogie::paper();
+    let car = models::vehicle::Vehicle::paper();
+    for v in [10.0, 40.0] {
+        check(
+            car.state_matrix(v).unwrap(),
+            car.mass_matrix(v),
+            car.damping_matrix(v),
+            car.stiffness_matrix(v),
+        );
+        check(
+            w.state_matrix(v).unwrap(),
+            w.mass_matrix(v),
+            w.damping_matrix(v),
+            w.stiffness_matrix(v),
+        );
+        check(
+            b.state_matrix(v).unwrap(),
+            b.mass_matrix(v),
+            b.damping_matrix(v),
+            b.stiffness_matrix(v),
+        );
+    }
+}

@@ -68,7 +68,7 @@ pub(crate) fn no_crossing(
 /// [`CriticalSpeedOptions::samples`]). The first bracket of a change is then narrowed
 /// by the ITP method (inverse quadratic interpolation of the margin, truncated and
 /// projected towards the midpoint: superlinear on a smooth margin, never more than
-/// one step more than bisection) until narrower than `opts.rel_tol` times its upper
+/// one step more than bisection on this route's margin) until narrower than `opts.rel_tol` times its upper
 /// end. The [`Crossing`] reports the midpoint of that bracket and the critical
 /// eigenvalue: the leading one at the bracket's unstable end, where the crossing root
 /// has passed the threshold and so lies above every marginal root (its frequency is 0

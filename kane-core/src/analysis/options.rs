@@ -74,7 +74,9 @@ pub struct CriticalSpeedOptions {
     /// Root-finding steps at most before [`AnalysisError::NotConverged`] (default
     /// 200). The ITP root finder takes at most one step more than bisection would:
     /// `log2(spacing / (rel_tol · speed)) + 1` steps for a sample spacing `spacing`,
-    /// about 35 with the defaults, and usually 5 to 8 on a smooth margin.
+    /// about 35 with the defaults, and usually 5 to 8 on a smooth margin; when the
+    /// Routh route's deciding pivot changes it restarts (at most twice), so about three
+    /// times that at worst.
     pub max_bisections: usize,
 }
 

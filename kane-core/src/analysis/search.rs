@@ -148,15 +148,21 @@ fn interpolate((a, ya): (f64, f64), (b, yb): (f64, f64), c: Option<(f64, f64)>) 
 /// moved towards the midpoint by `κ1 (b - a)^2` (which makes the iterates straddle the
 /// root, so both ends converge), and projected into a shrinking neighbourhood of the
 /// midpoint. With `κ1 = 0.01 / (b - a)_0`, `κ2 = 2` and `n0 = 1` it converges
-/// superlinearly on a smooth margin and takes at most one step more than bisection
-/// would on any margin (in exact arithmetic), whatever its shape: kinks where the
-/// critical root changes, or jumps.
+/// superlinearly on a smooth margin and, without restarts, takes at most one step more
+/// than bisection would on any margin (in exact arithmetic), whatever its shape: kinks
+/// where the critical root changes, or jumps.
 ///
-/// When a sample's margin is of another [`Sample::kind`] than the ends' (the Routh
-/// route's deciding pivot changed), the other end is evaluated again in the new kind and
-/// the schedule restarts on the current bracket, at most twice: interpolating between
-/// incomparable margins would otherwise use up the schedule's slack and leave plain
-/// bisection (38 evaluations instead of 16 on the bogie).
+/// When a sample's margin is of another [`Sample::kind`] than the previous sample's
+/// (the Routh route's deciding pivot changed), the other end is evaluated again in the
+/// new kind and the schedule restarts on the current bracket, at most twice:
+/// interpolating between incomparable margins would otherwise use up the schedule's
+/// slack and leave plain bisection (38 evaluations instead of 16 on the bogie). The
+/// scan's two ends may already differ in kind; that is not restarted for (doing so on
+/// the bogie spent the restart early and took 41 evaluations: the pivot grows by
+/// orders of magnitude across the first bracket, so interpolation only pays once the
+/// bracket is narrow). Each restart can cost the steps of one more bisection of the
+/// bracket, so the worst case is about three times bisection's steps (about 105 with
+/// the default tolerance, within the default `max_bisections`).
 fn itp(
     (mut a, mut ya): (f64, f64),
     (mut b, mut yb): (f64, f64),

@@ -88,7 +88,17 @@ fn json_hz(c: &Result<Crossing, AnalysisError>) -> String {
 }
 
 fn json_str(s: &str) -> String {
-    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 struct Options {
@@ -133,6 +143,9 @@ fn options() -> Result<Options, String> {
                 ));
             }
         }
+    }
+    if o.sweep.is_some() && o.bogie_sweep.is_some() {
+        return Err("give one of --sweep and --bogie-sweep, not both".into());
     }
     Ok(o)
 }
@@ -253,7 +266,11 @@ fn compute(o: &Options) -> Result<Results, String> {
             bogie_figs.push(bogie_figure(s, o.points).map_err(|e| e.to_string())?);
         }
     }
-    let verdicts = claims::check(&figs);
+    let verdicts = if o.figures {
+        claims::check(&figs)
+    } else {
+        Vec::new()
+    };
     Ok(Results {
         rows,
         bogie,
