@@ -149,30 +149,34 @@ pub fn check(figs: &[Figure]) -> Vec<Verdict> {
             detail,
         })
     };
-    push(
-        "the larger lambda the smaller V_cr (Fig. 5a)",
-        on("lambda", &shape("lambda", "down")),
-    );
-    push(
-        "the larger k_y the larger V_cr (Fig. 5b)",
-        on("k_y", &shape("k_y", "up")),
-    );
-    push(
-        "as f11 increases V_cr falls to a minimum, then rises (Fig. 6a)",
-        on("f11", &shape("f11", "valley")),
-    );
-    push(
-        "f12 has a negligible effect on V_cr (Fig. 6b; spread under 2 %)",
-        on("f12", &shape("f12", "flat")),
-    );
-    push(
-        "V_cr increases with I2 (Fig. 7a)",
-        on("I2", &shape("I2", "up")),
-    );
-    push(
-        "V_cr increases with W_A (Fig. 7b; by more than 0.1 %)",
-        on("W_A", &shape("W_A", "up")),
-    );
+    // The trends of the six figures: (claim, parameter, expected shape).
+    const TRENDS: [(&str, &str, &str); 6] = [
+        (
+            "the larger lambda the smaller V_cr (Fig. 5a)",
+            "lambda",
+            "down",
+        ),
+        ("the larger k_y the larger V_cr (Fig. 5b)", "k_y", "up"),
+        (
+            "as f11 increases V_cr falls to a minimum, then rises (Fig. 6a)",
+            "f11",
+            "valley",
+        ),
+        (
+            "f12 has a negligible effect on V_cr (Fig. 6b; spread under 2 %)",
+            "f12",
+            "flat",
+        ),
+        ("V_cr increases with I2 (Fig. 7a)", "I2", "up"),
+        (
+            "V_cr increases with W_A (Fig. 7b; by more than 0.1 %)",
+            "W_A",
+            "up",
+        ),
+    ];
+    for (claim, parameter, kind) in TRENDS {
+        push(claim, on(parameter, &shape(parameter, kind)));
+    }
     let above_gd = |parameter: &'static str, lo: f64, hi: f64| {
         move |f: &Figure, m: WheelsetModel| match (curve(f, m), curve(f, gd)) {
             (Some(a), Some(b)) => {

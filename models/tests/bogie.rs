@@ -8,6 +8,8 @@ use kane::core::analysis::Complex;
 use models::onset::onset_mode;
 use models::{Bogie, Wheelset};
 
+mod support;
+
 fn eq(label: &str) -> &'static str {
     Bogie::EQUATIONS
         .iter()
@@ -95,29 +97,7 @@ fn a_fixed_frame_gives_the_wheelset_critical_speed() {
 
 #[test]
 fn critical_speed_by_both_routes() {
-    let b = Bogie::paper();
-    let eig = b.critical_speed(5.0, 150.0).unwrap();
-    let routh = b.critical_speed_routh(5.0, 150.0).unwrap();
-    assert!(
-        (eig.speed - routh.speed).abs() < 1e-7 * eig.speed,
-        "eigenvalues {} m/s, Routh {} m/s",
-        eig.speed,
-        routh.speed
-    );
-    assert!(
-        eig.frequency_hz > 0.0,
-        "a Hopf crossing (hunting), not a divergence"
-    );
-    // Below it every mode decays; just above, one pair grows.
-    let growth = |v: f64| {
-        b.modes(v)
-            .unwrap()
-            .iter()
-            .map(|m| m.eigenvalue.re)
-            .fold(f64::NEG_INFINITY, f64::max)
-    };
-    assert!(growth(0.99 * eig.speed) < 0.0);
-    assert!(growth(1.01 * eig.speed) > 0.0);
+    support::hunting_by_both_routes(&Bogie::paper(), 1e-7);
 }
 
 /// The mode at onset, from the state matrix's eigenvector, satisfies the second-order

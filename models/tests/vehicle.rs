@@ -7,6 +7,8 @@ use kane::__private::nalgebra::SMatrix;
 use kane::LinearModel;
 use models::{Bogie, Vehicle};
 
+mod support;
+
 /// The second-order coordinates of a model, in the order of its M, C, K.
 fn coordinates(equations: &[kane::Equation]) -> Vec<String> {
     equations
@@ -180,30 +182,9 @@ fn each_bogie_block_is_the_bogie() {
 
 #[test]
 fn critical_speed_by_both_routes() {
-    let p = Vehicle::paper();
-    let eig = p.critical_speed(5.0, 150.0).unwrap();
-    let routh = p.critical_speed_routh(5.0, 150.0).unwrap();
     // 34 states: the characteristic polynomial is of degree 34, so the Routh route
     // is held to 1e-6 (the bogie's 12 states agree to 1e-7).
-    assert!(
-        (eig.speed - routh.speed).abs() < 1e-6 * eig.speed,
-        "eigenvalues {} m/s, Routh {} m/s",
-        eig.speed,
-        routh.speed
-    );
-    assert!(
-        eig.frequency_hz > 0.0,
-        "a Hopf crossing (hunting), not a divergence"
-    );
-    let growth = |v: f64| {
-        p.modes(v)
-            .unwrap()
-            .iter()
-            .map(|m| m.eigenvalue.re)
-            .fold(f64::NEG_INFINITY, f64::max)
-    };
-    assert!(growth(0.99 * eig.speed) < 0.0);
-    assert!(growth(1.01 * eig.speed) > 0.0);
+    support::hunting_by_both_routes(&Vehicle::paper(), 1e-6);
 }
 
 /// A car body a billion times heavier, with the frame roll uncoupled from the lateral
