@@ -1,7 +1,7 @@
 //! Models built with kane: the flagship Tu (2020) wheelset ([`wheelset`]) and a bogie
 //! of two of them ([`bogie`]), a full vehicle of two bogies and a car body
 //! ([`vehicle`]), declared with `kane::model!`, with the transcribed
-//! printed equations ([`reference`]) and the errata found in them ([`errata`]); the
+//! printed equations ([`reference`](mod@reference)) and the errata found in them ([`errata`]); the
 //! analysis around them: parameter sweeps of the critical speed ([`sweep`]), the
 //! paper's Figures 5-7 and the bogie sweeps ([`figures`]), the section 5 claims
 //! checked on them ([`claims`]), the mode at onset ([`onset`]) and SVG plots

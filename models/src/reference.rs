@@ -6,7 +6,7 @@
 //! - [`GargDukkipatiEq97`]: Garg and Dukkipati (1984) as quoted in Tu (2020) eq. (97).
 //!
 //! Both are second-order `M q'' + C q' + K q = 0` in `q = (psi, y)`, with the wheelset
-//! parameters of [`Wheelset`](crate::Wheelset).
+//! parameters of [`Wheelset`].
 
 use crate::Wheelset;
 use kane::__private::nalgebra::{DMatrix, Matrix2};
