@@ -195,10 +195,38 @@ where
     }
     chart
         .configure_series_labels()
+        .position(legend_corner(p, (y0, y1)))
         .border_style(BLACK)
         .background_style(WHITE.mix(0.85))
         .draw()
         .map_err(fail)
+}
+
+/// The upper corner where the data stay lowest (the legend covers the least there):
+/// the mean height of the points in the left and the right fifth of the x range.
+fn legend_corner(p: &Panel, (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+    let xs = p
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|q| q.0))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let fifth = (xs.1 - xs.0) / 5.0;
+    let mean = |lo: f64, hi: f64| {
+        let (sum, n) = p
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|q| q.0 >= lo && q.0 <= hi)
+            .filter_map(|q| q.1)
+            .map(|y| y.clamp(y0, y1))
+            .fold((0.0, 0usize), |(s, n), y| (s + y, n + 1));
+        if n == 0 { y1 } else { sum / n as f64 }
+    };
+    if mean(xs.0, xs.0 + fifth) <= mean(xs.1 - fifth, xs.1) {
+        SeriesLabelPosition::UpperLeft
+    } else {
+        SeriesLabelPosition::UpperRight
+    }
 }
 
 /// The panels stacked in `rows` rows and `cols` columns (row by row), `width` x
