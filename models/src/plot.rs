@@ -209,7 +209,9 @@ fn legend_corner(p: &Panel, (y0, y1): (f64, f64)) -> SeriesLabelPosition {
         .series
         .iter()
         .flat_map(|s| s.points.iter().map(|q| q.0))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
     let fifth = (xs.1 - xs.0) / 5.0;
     let mean = |lo: f64, hi: f64| {
         let (sum, n) = p

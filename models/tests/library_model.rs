@@ -25,12 +25,7 @@ fn the_library_wheelset_is_the_macro_wheelset() {
     for v in [12.0, 46.7] {
         let mut params = wheelset::paper_parameters();
         params.push(("V", v));
-        let value = |s| {
-            params
-                .iter()
-                .find(|(n, _)| *n == cx.name(s))
-                .map(|p| p.1)
-        };
+        let value = |s| params.iter().find(|(n, _)| *n == cx.name(s)).map(|p| p.1);
         let pairs = [
             (&so.mass, generated.mass_matrix(v)),
             (&so.damping, generated.damping_matrix(v)),
