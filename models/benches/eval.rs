@@ -44,6 +44,13 @@ fn bench(c: &mut Criterion) {
     g.bench_function("routh_hurwitz", |b| {
         b.iter(|| black_box(w.critical_speed_routh(5.0, 150.0).unwrap()))
     });
+    // The same search on the hand-written (transcribed) eq. (93).
+    g.bench_function("hand_written_eq93_eigenvalues", |b| {
+        b.iter(|| black_box(printed.critical_speed(5.0, 150.0).unwrap()))
+    });
+    g.bench_function("hand_written_eq93_routh_hurwitz", |b| {
+        b.iter(|| black_box(printed.critical_speed_routh(5.0, 150.0).unwrap()))
+    });
     g.finish();
 }
 
