@@ -362,37 +362,17 @@ fn time_and_speed_may_be_declared_again_after_an_include() {
     );
 }
 
-/// The body of the `kane::model!` block declaring `name` in a models source file.
-fn model_body(file: &str, name: &str) -> TokenStream {
-    let path = format!("{}/../models/src/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let ast = syn::parse_file(&text).expect("the models source parses");
-    for item in ast.items {
-        let syn::Item::Macro(m) = item else { continue };
-        let tokens: Vec<proc_macro2::TokenTree> = m.mac.tokens.into_iter().collect();
-        let declares = tokens.windows(2).any(|w| {
-            matches!((&w[0], &w[1]), (proc_macro2::TokenTree::Ident(k), proc_macro2::TokenTree::Ident(n)) if k == "model" && n == name)
-        });
-        if declares && let Some(proc_macro2::TokenTree::Group(g)) = tokens.last() {
-            return g.stream();
-        }
-    }
-    panic!("no model {name} in {path}")
-}
+/// The models crate's model blocks with their `@with` prefixes, as the benches build
+/// them.
+#[path = "../benches/support/inputs.rs"]
+mod inputs;
 
 /// The bogie (two included wheelsets and a frame): its expansion derives it and
 /// linearises it by both routes, which `emit` requires to agree symbolically equation by
 /// equation (the bogie's independent check (c)); any disagreement is a compile error.
 #[test]
 fn the_bogie_expands_with_both_linearisation_routes_agreeing() {
-    let rails = model_body("wheelset.rs", "WheelsetOnRails");
-    let frame = model_body("bogie.rs", "BogieFrame");
-    let bogie = model_body("bogie.rs", "Bogie");
-    let out = expand(quote! {
-        @with WheelsetOnRails { #rails }
-        @with BogieFrame { #frame }
-        model Bogie { #bogie }
-    });
+    let out = expand(inputs::input(&inputs::blocks(), "Bogie"));
     assert!(errors(&out).is_empty(), "{:?}", errors(&out));
     let s = out.to_string();
     assert!(

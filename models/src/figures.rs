@@ -253,9 +253,14 @@ impl Figure {
     }
 }
 
-fn range_of<M>(params: &[Param<M>], spec: &FigureSpec, points: usize) -> Result<Range, SweepError> {
+/// The parameter of `spec` and its range with `points` values.
+fn range_of<'a, M>(
+    params: &'a [Param<M>],
+    spec: &FigureSpec,
+    points: usize,
+) -> Result<(&'a Param<M>, Range), SweepError> {
     let p = crate::sweep::find(params, spec.parameter)?;
-    Range::new(p, spec.lo, spec.hi, points, spec.spacing)
+    Ok((p, Range::new(p, spec.lo, spec.hi, points, spec.spacing)?))
 }
 
 /// One wheelset figure, every model in `models`, from the section 5 parameters.
@@ -265,8 +270,7 @@ pub fn wheelset_figure(
     models: &[WheelsetModel],
 ) -> Result<Figure, SweepError> {
     let params = wheelset_params();
-    let range = range_of(&params, spec, points)?;
-    let param = crate::sweep::find(&params, spec.parameter)?;
+    let (param, range) = range_of(&params, spec, points)?;
     let base = Wheelset::paper();
     let curves = models
         .iter()
@@ -290,8 +294,7 @@ pub fn paper_figures(points: usize) -> Result<Vec<Figure>, SweepError> {
 /// One bogie sweep from the bogie's parameters (eigenvalue route).
 pub fn bogie_figure(spec: &FigureSpec, points: usize) -> Result<Figure, SweepError> {
     let params = bogie_params();
-    let range = range_of(&params, spec, points)?;
-    let param = crate::sweep::find(&params, spec.parameter)?;
+    let (param, range) = range_of(&params, spec, points)?;
     let curve = sweep(&Bogie::paper(), param, &range, "bogie", |b| {
         b.critical_speed(SPEED_LO, SPEED_HI)
     });

@@ -29,6 +29,16 @@ pub struct Param<M> {
     pub get: fn(&M) -> f64,
 }
 
+impl<M> fmt::Debug for Param<M> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Param")
+            .field("name", &self.name)
+            .field("unit", &self.unit)
+            .field("sign", &self.sign)
+            .finish_non_exhaustive()
+    }
+}
+
 /// How the values of a range are spaced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Spacing {
@@ -236,8 +246,12 @@ pub fn find<'a, M>(params: &'a [Param<M>], name: &str) -> Result<&'a Param<M>, S
         })
 }
 
-/// Parses `name=lo:hi[:points]` (200 points by default, linear) against `params`.
-pub fn parse<M>(params: &[Param<M>], text: &str) -> Result<Range, SweepError> {
+/// Parses `name=lo:hi[:points]` (200 points by default, linear) against `params`: the
+/// parameter named and the range.
+pub fn parse<'a, M>(
+    params: &'a [Param<M>],
+    text: &str,
+) -> Result<(&'a Param<M>, Range), SweepError> {
     let syntax = || SweepError::Syntax {
         given: text.to_string(),
     };
@@ -254,7 +268,7 @@ pub fn parse<M>(params: &[Param<M>], text: &str) -> Result<Range, SweepError> {
         ),
         _ => return Err(syntax()),
     };
-    Range::new(param, lo, hi, points, Spacing::Linear)
+    Ok((param, Range::new(param, lo, hi, points, Spacing::Linear)?))
 }
 
 /// The critical speed at one value of the swept parameter, or why there is none.

@@ -74,7 +74,8 @@ fn other_bad_ranges_are_refused() {
     );
     let e = sweep::parse(&params, "lambda=0.1..0.3").unwrap_err();
     assert!(e.to_string().contains("lambda=0.01:0.3:200"), "{e}");
-    let r = sweep::parse(&params, "k_y=1e4:1e6:7").unwrap();
+    let (p, r) = sweep::parse(&params, "k_y=1e4:1e6:7").unwrap();
+    assert_eq!(p.name, "k_y");
     assert_eq!((r.parameter, r.points, r.lo, r.hi), ("k_y", 7, 1e4, 1e6));
     let v = r.values();
     assert_eq!((v[0], v[6], v.len()), (1e4, 1e6, 7));

@@ -154,16 +154,14 @@ fn options() -> Result<Options, String> {
 fn custom_sweep(text: &str, bogie: bool) -> Result<String, sweep::SweepError> {
     if bogie {
         let params = figures::bogie_params();
-        let range = sweep::parse(&params, text)?;
-        let param = sweep::find(&params, range.parameter)?;
+        let (param, range) = sweep::parse(&params, text)?;
         let c = sweep::sweep(&Bogie::paper(), param, &range, "bogie", |b| {
             b.critical_speed(figures::SPEED_LO, figures::SPEED_HI)
         });
         Ok(sweep::csv(&range, &[c]))
     } else {
         let params = figures::wheelset_params();
-        let range = sweep::parse(&params, text)?;
-        let param = sweep::find(&params, range.parameter)?;
+        let (param, range) = sweep::parse(&params, text)?;
         let curves: Vec<Curve> = WheelsetModel::ALL
             .iter()
             .map(|&m| {
