@@ -245,13 +245,13 @@ fn compute(o: &Options) -> Result<Results, String> {
         Ok(c) => onset_mode(&b, c, &BOGIE_COORDS),
         Err(e) => Err(e.clone()),
     };
+    // Each erratum's effect: the printed (93)'s row against (93) with it applied.
+    let printed = rows
+        .iter()
+        .find(|r| r.key == "paper_eq93")
+        .map_or_else(|| PrintedEq93(p).critical_speed(LO, HI), |r| r.eig.clone());
     let errata = (0..ERRATA.len())
-        .map(|i| {
-            (
-                PrintedEq93(p).critical_speed(LO, HI),
-                corrected(p, &[i]).critical_speed(LO, HI),
-            )
-        })
+        .map(|i| (printed.clone(), corrected(p, &[i]).critical_speed(LO, HI)))
         .collect();
     let (mut figs, mut bogie_figs) = (Vec::new(), Vec::new());
     if o.figures {
