@@ -776,6 +776,10 @@ impl PolyAlgebra<'_> {
                 }
                 self.taylor(f, args, &polys, what)
             }
+            Series::Drop => {
+                self.need_truncation(what)?;
+                Ok(Poly::default())
+            }
             _ => self.taylor(f, args, &polys, what),
         }
     }
@@ -1029,7 +1033,9 @@ impl Context {
     /// Every node reachable from `roots`, children before parents (ascending id), each
     /// with a [`Slot`] counting its readers: its parents, and one per root occurrence.
     /// One sweep down from the highest root instead of a search, a sort and a count.
-    fn reach(&self, roots: &[Id]) -> (Vec<Id>, IdMap<Slot>) {
+    /// With `stop_at_dropped`, the arguments of a `nonlinear_only(..)` call are not
+    /// visited (a truncated series drops the call whole, kinks inside it included).
+    fn reach(&self, roots: &[Id], stop_at_dropped: bool) -> (Vec<Id>, IdMap<Slot>) {
         self.with_scratch_bits(|words| {
             let mut marks = Marks::new(words);
             let mut slots: IdMap<Slot> = self.id_map(64);
@@ -1051,6 +1057,12 @@ impl Context {
             while let Some(i) = marks.pop_max() {
                 let id = Id(i as u32);
                 order.push(id);
+                if stop_at_dropped
+                    && let Node::Call(f, _) = &self.nodes[i].node
+                    && self.series_kind(*f) == crate::func::Series::Drop
+                {
+                    continue;
+                }
                 for c in self.nodes[i].node.children() {
                     read(&mut marks, &mut slots, c);
                 }
@@ -1073,7 +1085,7 @@ impl Context {
             vars.iter().enumerate().map(|(i, v)| (*v, i)).collect();
         // Only nodes that mention a variable get a polynomial (possibly zero after
         // truncation); a node without one is a constant coefficient.
-        let (order, slots) = self.reach(exprs);
+        let (order, slots) = self.reach(exprs, limits.truncated());
         let mut memo = Memo {
             slots,
             polys: Vec::with_capacity(order.len()),
@@ -1088,6 +1100,15 @@ impl Context {
                     Some(&v) => alg.var(v),
                     None => continue,
                 },
+                // `nonlinear_only(..)` is dropped from truncated equations whether or
+                // not it mentions a variable (a constant inside it is not linear
+                // either: the user asked for it to be left out).
+                Node::Call(f, _)
+                    if alg.limits.truncated()
+                        && alg.ctx.series_kind(*f) == crate::func::Series::Drop =>
+                {
+                    Poly::default()
+                }
                 _ if !node.children().any(|c| memo.has_poly(c)) => continue,
                 Node::Add { constant, terms } => {
                     let mut groups = Groups::default();

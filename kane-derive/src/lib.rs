@@ -40,6 +40,9 @@
 //!     small { states: 1 [psi, y, u3, u5], lambda: 1 [lambda] }
 //!     operating { u2 = Omega, q5 = lam }       // nonzero operating values (constants)
 //!     emit { second_order, state_matrix, nonlinear }      // default: all that exist
+//!     emit { state_matrix, nonlinear, jacobian }          // jacobian: asked for only
+//!     extern fn law(x, y) = crate::contact::law            // a Rust function of f64s
+//!         where d(x) = crate::contact::law_dx, d(y) = crate::contact::law_dy;
 //!     include crate::wheelset::WheelsetOnRails;           // a sub-model, every name shared
 //!     include crate::parts::Bob as left { g, l };          // prefixed: left_q, left_m, ...
 //!     include crate::parts::Bob as p { g, l } at N, C;     // attached: its N, O are N, C
@@ -103,12 +106,41 @@
 //! Expressions are Rust syntax over names: numbers, `+ - * /`, unary minus, unit
 //! vectors `F.x` (`F.y`, `F.z`), `pow(x, n)` (Rust's `^` binds looser than `+`, so it
 //! is refused), the functions `sin cos tan sqrt abs sign exp ln tanh atan atan2 hypot
-//! min max clamp deadzone` and `select(a < b, then, else)` (also `<=`), `dot(a, b)`,
+//! min max clamp deadzone nonlinear_only`, the user's `extern fn`s, and
+//! `select(a < b, then, else)` (also `<=`), `dot(a, b)`,
 //! `cross(a, b)`, `mag(v)`, `vel(P)` (the velocity of a point, in all the speeds),
 //! `ang_vel(F)`, `pos(P)` (the position of a point from the origin) and `P - Q` (the
 //! position of `P` from `Q`), `der(q)` (the rate symbol `q'`). Bounds: derivative and
 //! truncation orders, `pow` exponents and the digits of a literal are limited (a
 //! larger one is a spanned error saying the limit), nesting depth too.
+//!
+//! ## Non-smooth laws, user functions and what linearisation means for them
+//!
+//! The nonlinear `rhs` (and `jacobian`) keep every function as written. The linear
+//! equations replace each function by its Taylor series at the operating point, on
+//! the branch active there: `deadzone(y, delta)` with `y` small linearises to 0 (valid
+//! for `delta > 0`, which the linear forms check at run time), `clamp`, `min`, `max`,
+//! `select` to the branch they select, `tanh(u/v0)` to `u/v0`, a user's function to
+//! its value and derivatives there. At a kink (`abs(u)`, `hypot(x, y)` at `x = y = 0`,
+//! `deadzone` at the edge of its band) the linearisation does not exist: that is a
+//! compile error naming the expression, unless the term is written inside
+//! `nonlinear_only(..)`, which the nonlinear equations keep (its value is its
+//! argument, its derivative one) and the linear equations drop whole, kinks inside it
+//! included. Quadratic drag is `nonlinear_only(c*abs(u)*u)`; a saturation factor
+//! `eps` on a linear law `F` is `(1 + nonlinear_only(eps - 1))*F`.
+//!
+//! `extern fn name(x, y) = path where d(x) = path_x, d(y) = path_y;` declares a Rust
+//! function `fn(f64, ..) -> f64` (`x: f64` and `-> f64` may be written; anything else
+//! is an error: a law with several outputs is one function per output). Without
+//! `= path` the generated code calls `name` as it resolves where the model is declared.
+//! Each `d(arg)` names the partial derivative in that argument: an `extern fn` declared
+//! before (then its own derivatives are known too) or a Rust path (a function of the
+//! same arguments whose derivatives are not given). Linearising, or the `jacobian`,
+//! needs the derivatives in the arguments that vary; a missing one is an error on the
+//! declaration. The engine cannot call the user's code at compile time, so it does not
+//! know a value such as `law(0, 0)`: a law through the origin is written
+//! `law(x, y) - law(0, 0)` for the operating point to be an equilibrium. In an included
+//! model, `crate::` paths are replayed as `$crate::`, so they name the defining crate.
 //!
 //! ## Errors
 //!
@@ -147,6 +179,10 @@
 //!   keeping it first-order and the constraint that would fix it);
 //! - `fn rhs(&self, speed, t, &SVector) -> Result<SVector, _>`: the nonlinear
 //!   equations (a singular mass matrix at the state is an error with the state);
+//! - with `emit { .., jacobian }`: `fn jacobian(&self, speed, t, &SVector) ->
+//!   Result<SMatrix, _>`, the exact Jacobian of `rhs` from symbolic partial
+//!   derivatives; at the operating point it is the state matrix linearised in the
+//!   states only, exact in every parameter (the conicity too);
 //! - `impl kane::LinearModel for Wheelset` (`stability`, `critical_speed`, `modes`).
 //!
 //! Every generated function checks its inputs and results: a NaN or infinite

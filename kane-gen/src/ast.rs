@@ -84,8 +84,24 @@ pub struct IncludeDecl {
     pub attach: Option<(Ident, Option<Ident>)>,
 }
 
+/// `extern fn name(x, y) = path where d(x) = dx_path;`: a user's scalar Rust
+/// function, with the functions that are its partial derivatives.
+pub struct ExternFnDecl {
+    /// Its name in expressions.
+    pub name: Ident,
+    /// Its argument names (for `d(arg)`), in order.
+    pub args: Vec<Ident>,
+    /// The Rust path the generated code calls (the name itself when not given).
+    pub path: syn::Path,
+    /// `d(arg) = f`: the partial derivative in `arg`, a declared `extern fn` or a
+    /// Rust path (then declared as a function of the same arguments).
+    pub partials: Vec<(Ident, syn::Path)>,
+}
+
 /// A statement of the model block.
 pub enum Item {
+    /// `extern fn polach(x) = crate::creep::polach where d(x) = crate::creep::polach_dx;`.
+    ExternFn(ExternFnDecl),
     /// `include crate::wheelset::WheelsetOnRails as lead { a, r0, lambda };`.
     Include(IncludeDecl),
     /// `parameters { a, b: "m", ... }`.

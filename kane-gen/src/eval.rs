@@ -412,7 +412,9 @@ impl Scope {
         Err(err(
             at,
             format!(
-                "unknown function `{name}`{}: expected one of {}",
+                "unknown function `{name}`{}: expected one of {}, or a function of \
+                 your own declared before its use with `extern fn {name}(x) = \
+                 path::to::{name};`",
                 hint(found),
                 known.join(", ")
             ),

@@ -72,13 +72,14 @@ pub const STATEMENT_WORDS: &[&str] = &[
     "small",
     "operating",
     "emit",
+    "extern",
 ];
 
 /// The statements, as a message lists them.
 pub const STATEMENTS: &str = "`parameters`, `speed`, `time`, `newtonian`, `coordinates`, \
     `speeds`, `frame`, `point`, `let`, `ang_vel(..) =`, `vel(..) =`, `rate(..) =`, \
     `force(..) =`, `torque(..) =`, `body`, `particle`, `constraint`, `holonomic`, \
-    `independent`, `small`, `operating`, `emit` or `include`";
+    `independent`, `small`, `operating`, `emit`, `extern fn` or `include`";
 
 /// A form the generated code may contain (`emit { .. }`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,14 +90,18 @@ pub enum Form {
     StateMatrix,
     /// `rhs`: the full nonlinear equations.
     Nonlinear,
+    /// `jacobian`: the exact Jacobian of `rhs` (asked for explicitly; implies
+    /// `nonlinear`).
+    Jacobian,
 }
 
 impl Form {
     /// Every form, with its keyword.
-    pub const ALL: [(&'static str, Form); 3] = [
+    pub const ALL: [(&'static str, Form); 4] = [
         ("second_order", Form::SecondOrder),
         ("state_matrix", Form::StateMatrix),
         ("nonlinear", Form::Nonlinear),
+        ("jacobian", Form::Jacobian),
     ];
 
     /// The form of a keyword.

@@ -38,6 +38,8 @@ pub struct Sites {
     pub names: BTreeMap<String, Span>,
     /// The speed parameter's name, for examples in messages.
     pub speed: Option<String>,
+    /// Where each `extern fn` (and each derivative function it names) was declared.
+    pub functions: BTreeMap<String, Span>,
 }
 
 /// The stages of the derivation, for messages.
@@ -64,6 +66,7 @@ impl Sites {
             model,
             names: BTreeMap::new(),
             speed: None,
+            functions: BTreeMap::new(),
         }
     }
 
@@ -164,6 +167,17 @@ impl Sites {
                     "`{expr}` has a kink at the operating point (`{zero}` is zero there), so \
                      its linearisation is not defined: move the operating point off the kink, \
                      or keep the term out of the linear equations with `nonlinear_only(..)`"
+                ),
+            ),
+            (Error::NoDerivative { function, argument }, _) => at(
+                self.functions.get(function).copied().unwrap_or(self.model),
+                format!(
+                    "{what}: `{function}` is differentiated in its argument {} (to \
+                     linearise it, or for the Jacobian of the equations), but no derivative \
+                     is given: add `where d(arg) = path::to::derivative` to its `extern fn` \
+                     (a derivative declared as `extern fn` can have derivatives of its \
+                     own), or write the term inside `nonlinear_only(..)`",
+                    argument + 1
                 ),
             ),
             (Error::NotSmall { speed }, _) => at(

@@ -53,6 +53,7 @@ mod critical;
 mod error;
 mod kernel;
 mod modes;
+pub mod ode;
 mod options;
 mod roots;
 mod routh;
@@ -74,4 +75,4 @@ pub use state::{state_matrix_first_order, state_matrix_kinematic, state_matrix_s
 
 /// The nalgebra types of the analysis API, re-exported so that users need no direct
 /// dependency on nalgebra.
-pub use nalgebra::{Complex, DMatrix, DVector};
+pub use nalgebra::{Complex, DMatrix, DVector, SMatrix, SVector};

@@ -56,6 +56,9 @@ pub(crate) enum Series {
     Deadzone,
     /// The Taylor series from the partial derivatives (after the kink check).
     Taylor,
+    /// Zero to every order: `nonlinear_only(x)` is kept by the nonlinear equations
+    /// and dropped from the linear ones, whatever `x` is (a kink included).
+    Drop,
 }
 
 type Canon = fn(&mut Context, &[Id]) -> Result<Option<Id>>;
@@ -87,8 +90,25 @@ pub(crate) struct Builtin {
 
 /// The table, in handle order.
 pub(crate) static BUILTINS: &[&Builtin] = &[
-    &SIN, &COS, &TAN, &SQRT, &ABS, &SIGN, &EXP, &LN, &TANH, &ATAN, &ATAN2, &HYPOT, &MIN, &MAX,
-    &CLAMP, &DEADZONE, &SELECT_LT, &SELECT_LE,
+    &SIN,
+    &COS,
+    &TAN,
+    &SQRT,
+    &ABS,
+    &SIGN,
+    &EXP,
+    &LN,
+    &TANH,
+    &ATAN,
+    &ATAN2,
+    &HYPOT,
+    &MIN,
+    &MAX,
+    &CLAMP,
+    &DEADZONE,
+    &SELECT_LT,
+    &SELECT_LE,
+    &NONLINEAR_ONLY,
 ];
 
 /// Handles of the built-ins after the first four (their positions in [`BUILTINS`]),
@@ -106,6 +126,7 @@ pub(crate) mod handle {
     pub(crate) const DEADZONE: Func = Func(15);
     pub(crate) const SELECT_LT: Func = Func(16);
     pub(crate) const SELECT_LE: Func = Func(17);
+    pub(crate) const NONLINEAR_ONLY: Func = Func(18);
 }
 
 fn num(cx: &Context, x: Id) -> Option<Rational> {
@@ -707,6 +728,38 @@ pub(crate) static SELECT_LE: Builtin = Builtin {
     rust: Rs::Real("select_le"),
 };
 
+/// `nonlinear_only(x)`: the value `x` in the nonlinear equations (its derivative is
+/// one, so Jacobians of the nonlinear equations keep it), nothing in a series about
+/// the operating point, so the linear equations drop it. A term whose linearisation
+/// is not defined (a kink at the operating point) or not wanted is written inside it.
+pub(crate) static NONLINEAR_ONLY: Builtin = Builtin {
+    name: "nonlinear_only",
+    arity: 1,
+    eval: |a| real::nonlinear_only(a[0]),
+    canon: |cx, a| {
+        if cx.is_zero(a[0]) {
+            return Ok(Some(a[0]));
+        }
+        // nonlinear_only(nonlinear_only(x)) is nonlinear_only(x).
+        if let crate::Node::Call(f, _) = cx.node(a[0])
+            && *f == handle::NONLINEAR_ONLY
+        {
+            return Ok(Some(a[0]));
+        }
+        Ok(None)
+    },
+    partial: |cx, _, _, _| Ok(cx.one()),
+    kinks: none,
+    series: Series::Drop,
+    text: None,
+    latex: Some(&[
+        Tpl::S(r"\left\{"),
+        Tpl::A(0),
+        Tpl::S(r"\right\}_{\mathrm{nl}}"),
+    ]),
+    rust: Rs::Real("nonlinear_only"),
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -730,6 +783,7 @@ mod tests {
             (handle::DEADZONE, "deadzone"),
             (handle::SELECT_LT, "select_lt"),
             (handle::SELECT_LE, "select_le"),
+            (handle::NONLINEAR_ONLY, "nonlinear_only"),
         ];
         for (f, name) in named {
             assert_eq!(BUILTINS[f.index()].name, name);

@@ -85,3 +85,9 @@ pub fn max(a: f64, b: f64) -> f64 {
         a.max(b)
     }
 }
+
+/// `x` itself: the value of `nonlinear_only(x)`, a term the nonlinear equations keep
+/// and the linear equations drop.
+pub fn nonlinear_only(x: f64) -> f64 {
+    x
+}

@@ -342,6 +342,8 @@ fn rename_item(r: &mut Renamer, item: Item, alias: Option<&str>) -> Option<Item>
         }
         // The including model decides what to emit and names the Newtonian frame.
         Item::Emit(_) | Item::Newtonian(_) => return None,
-        other @ (Item::Speed(_) | Item::Time(_) | Item::Include(_)) => other,
+        // Functions are global names, never prefixed (two includes of one model
+        // declare the same function, which lowering accepts once).
+        other @ (Item::Speed(_) | Item::Time(_) | Item::Include(_) | Item::ExternFn(_)) => other,
     })
 }

@@ -50,20 +50,28 @@ pub fn replay_call(decl: &ast::ModelDecl, input: &TokenStream) -> syn::Result<Op
     Ok(None)
 }
 
-/// The body with `include crate::...` written `include $crate::...`, so that a
-/// replay in another crate still names this crate's models.
+/// The body with `include crate::...` written `include $crate::...`, and every
+/// `crate` of an `extern fn` statement (its path and its derivatives' paths) written
+/// `$crate`, so that a replay in another crate still names this crate's models and
+/// functions.
 fn dollar_crate(body: &TokenStream) -> TokenStream {
     use proc_macro2::{Punct, Spacing, TokenTree};
     let mut out = Vec::new();
     let mut after_include = false;
+    let mut in_extern = false;
     for t in body.clone() {
         if let TokenTree::Ident(i) = &t
-            && after_include
+            && (after_include || in_extern)
             && i == "crate"
         {
             out.push(TokenTree::Punct(Punct::new('$', Spacing::Alone)));
         }
         after_include = matches!(&t, TokenTree::Ident(i) if i == "include");
+        match &t {
+            TokenTree::Ident(i) if i == "extern" => in_extern = true,
+            TokenTree::Punct(p) if p.as_char() == ';' => in_extern = false,
+            _ => {}
+        }
         out.push(t);
     }
     out.into_iter().collect()

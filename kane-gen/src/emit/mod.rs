@@ -6,6 +6,7 @@
 mod code;
 mod equations;
 mod items;
+mod jacobian;
 mod linear;
 mod nonlinear;
 mod second_order;
@@ -116,6 +117,12 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     state_names.extend(speed_names.iter().cloned());
     let nonlinear_state = nonlinear.as_ref().map(|nl| nonlinear::state(&d, nl));
     let nonlinear_state_names = nonlinear_state.as_deref().map(|s| names(cx, s));
+    let partials = match (&nonlinear, &nonlinear_state) {
+        (Some(nl), Some(state)) if low.forms.jacobian => {
+            Some(jacobian::partials(cx, &d, nl, state, &sites)?)
+        }
+        _ => None,
+    };
 
     // The closed-form state matrix divides by the mass matrix's diagonal: built while
     // the context may still grow, before the emitters only read it.
@@ -199,6 +206,18 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
             vis,
             time.is_some(),
         )?);
+        if let Some(p) = &partials {
+            functions.extend(jacobian::items(
+                cx,
+                &d,
+                nl,
+                p,
+                &syms,
+                &sites,
+                vis,
+                time.is_some(),
+            )?);
+        }
     }
     // No speed parameter: the state matrix is constant in `speed`.
     let speed_degrees = match speed {
@@ -207,6 +226,7 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     };
     let n_eq = eqs.list.len();
     let intermediates = eqs.intermediates(cx);
+    let functions = low.with_extern_paths(functions);
     Ok(items::model(items::Parts {
         low: &low,
         state_names: &state_names,

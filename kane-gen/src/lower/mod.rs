@@ -5,6 +5,7 @@
 //! errors are spanned here and in [`crate::sites`].
 
 mod constraints;
+mod functions;
 mod geometry;
 mod include;
 mod linearisation;
@@ -30,6 +31,8 @@ pub struct Forms {
     pub state_matrix: bool,
     /// `rhs`: the full nonlinear first-order equations.
     pub nonlinear: bool,
+    /// `jacobian`: the exact Jacobian of `rhs` (only when asked for).
+    pub jacobian: bool,
     /// The `second_order` token when it was asked for explicitly in `emit { .. }`
     /// (then a model without that form is an error, not a silent omission).
     pub second_order_requested: Option<Span>,
@@ -41,6 +44,7 @@ impl Forms {
             second_order: true,
             state_matrix: true,
             nonlinear: true,
+            jacobian: false,
             second_order_requested: None,
         }
     }
@@ -50,6 +54,7 @@ impl Forms {
             second_order: false,
             state_matrix: false,
             nonlinear: false,
+            jacobian: false,
             second_order_requested: None,
         }
     }
@@ -62,6 +67,10 @@ impl Forms {
             }
             Form::StateMatrix => self.state_matrix = true,
             Form::Nonlinear => self.nonlinear = true,
+            Form::Jacobian => {
+                self.nonlinear = true;
+                self.jacobian = true;
+            }
         }
     }
 }
@@ -100,6 +109,8 @@ pub struct Lowered {
     independent: Option<(Vec<Ident>, Span)>,
     /// Statements that may appear once, and counts across statements.
     seen: Seen,
+    /// The `extern fn`s declared (by name), with their derivative functions.
+    externs: BTreeMap<String, functions::Extern>,
 }
 
 /// Statements that may appear once.
@@ -162,6 +173,7 @@ pub fn lower(mut decl: ModelDecl) -> syn::Result<Lowered> {
         bodies: BTreeSet::new(),
         independent: None,
         seen: Seen::default(),
+        externs: BTreeMap::new(),
     };
     let mut diags = Diagnostics::default();
     for item in decl.items {
@@ -258,6 +270,7 @@ impl Lowered {
             Item::Small(groups) => self.small(groups),
             Item::Operating(list) => self.operating_block(list),
             Item::Emit(list) => self.emit_block(list),
+            Item::ExternFn(decl) => self.extern_fn(decl),
         }
     }
 
@@ -278,7 +291,7 @@ impl Lowered {
                         &f,
                         format!(
                             "unknown form `{word}`{}: expected `second_order`, \
-                             `state_matrix` or `nonlinear`",
+                             `state_matrix`, `nonlinear` or `jacobian`",
                             crate::diag::suggest(&word, Form::ALL.iter().map(|p| p.0))
                         ),
                     ));

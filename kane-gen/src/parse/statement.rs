@@ -1,7 +1,7 @@
 //! Parsing the model grammar (see the crate documentation) into [`ast`](crate::ast).
 
 use super::docs;
-use crate::ast::{ConstraintDecl, Item, Named, SmallGroup, Target};
+use crate::ast::{ConstraintDecl, ExternFnDecl, Item, Named, SmallGroup, Target};
 use crate::kinds::{STATEMENT_WORDS, STATEMENTS};
 use quote::ToTokens;
 use syn::parse::{Parse, ParseStream};
@@ -110,6 +110,102 @@ fn semi(input: ParseStream, what: &str, last: &dyn ToTokens) -> syn::Result<()> 
         span,
         format!("expected `;` after {what}{found}: end each statement with `;`"),
     ))
+}
+
+/// `f64`, the one type an `extern fn` takes and returns; `what` says where.
+fn f64_type(input: ParseStream, what: &str) -> syn::Result<()> {
+    let ty: syn::Type = input.parse()?;
+    if let syn::Type::Path(p) = &ty
+        && p.qself.is_none()
+        && p.path.is_ident("f64")
+    {
+        return Ok(());
+    }
+    Err(syn::Error::new(
+        ty.span(),
+        format!(
+            "an `extern fn` {what} `f64` only: a law with several outputs is one \
+             `extern fn` per output (e.g. `creep_x(..)` and `creep_y(..)`)"
+        ),
+    ))
+}
+
+/// `extern fn name(x, y: f64) -> f64 = path where d(x) = f, d(y) = g;` after `extern`.
+fn extern_fn(input: ParseStream) -> syn::Result<Item> {
+    input.parse::<Token![fn]>().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            "expected `fn` after `extern`: `extern fn name(x) = path::to::function;`",
+        )
+    })?;
+    let name: Ident = input.parse()?;
+    let inner;
+    syn::parenthesized!(inner in input);
+    let mut args = Vec::new();
+    while !inner.is_empty() {
+        let a: Ident = inner.parse()?;
+        if inner.peek(Token![:]) {
+            inner.parse::<Token![:]>()?;
+            f64_type(&inner, "takes")?;
+        }
+        args.push(a);
+        if inner.is_empty() {
+            break;
+        }
+        inner.parse::<Token![,]>()?;
+    }
+    if args.is_empty() {
+        return Err(syn::Error::new(
+            name.span(),
+            "an `extern fn` takes at least one argument: a constant is a parameter",
+        ));
+    }
+    if input.peek(Token![->]) {
+        input.parse::<Token![->]>()?;
+        f64_type(input, "returns")?;
+    }
+    let path: syn::Path = if input.peek(Token![=]) {
+        input.parse::<Token![=]>()?;
+        input.parse()?
+    } else {
+        name.clone().into()
+    };
+    let mut partials = Vec::new();
+    if input.peek(Token![where]) {
+        input.parse::<Token![where]>()?;
+        loop {
+            let d: Ident = input.parse()?;
+            if d != "d" {
+                return Err(syn::Error::new(
+                    d.span(),
+                    "expected `d(arg) = path`: the partial derivative in an argument",
+                ));
+            }
+            let of;
+            syn::parenthesized!(of in input);
+            let arg: Ident = of.parse()?;
+            if !of.is_empty() {
+                return Err(of.error("expected one argument name in `d(..)`"));
+            }
+            input.parse::<Token![=]>()?;
+            partials.push((arg, input.parse::<syn::Path>()?));
+            if !input.peek(Token![,]) {
+                break;
+            }
+            input.parse::<Token![,]>()?;
+        }
+    }
+    let last: &dyn ToTokens = match partials.last() {
+        Some((_, p)) => p,
+        None => &path,
+    };
+    semi(input, "the `extern fn`", last)?;
+    Ok(Item::ExternFn(ExternFnDecl {
+        name,
+        args,
+        path,
+        partials,
+    }))
 }
 
 /// `f(name) = expr;` with `f` one of the assignment forms.
@@ -268,6 +364,10 @@ impl Parse for Item {
                 lhs: *left,
                 rhs: *right,
             }));
+        }
+        if look.peek(Token![extern]) {
+            input.parse::<Token![extern]>()?;
+            return extern_fn(input);
         }
         if look.peek(kw::independent) {
             input.parse::<kw::independent>()?;

@@ -1,0 +1,218 @@
+//! `extern fn`: a user's scalar Rust function declared in the block, entered in the
+//! context's function table so expressions call it like a built-in, the generated
+//! code calls it by its path, and the engine differentiates (and so linearises) it
+//! through the partial-derivative functions the declaration names.
+
+use super::Lowered;
+use crate::ast::ExternFnDecl;
+use crate::diag::{Lowering, core, err};
+use crate::kinds::VectorFn;
+use kane_core::{Func, UserFunction};
+use proc_macro2::{Group, TokenStream, TokenTree};
+use quote::ToTokens;
+use std::collections::BTreeMap;
+
+/// A declared `extern fn`: its path and number of arguments, to accept the same
+/// declaration again (two includes of one model) and refuse a different one.
+#[derive(Clone, Debug)]
+pub(crate) struct Extern {
+    path: String,
+    arity: usize,
+    /// The path's tokens, as written (a replayed `$crate` kept as the token it is).
+    tokens: TokenStream,
+}
+
+impl PartialEq for Extern {
+    fn eq(&self, o: &Extern) -> bool {
+        self.path == o.path && self.arity == o.arity
+    }
+}
+
+/// The name the generated Rust text calls a function by, replaced by its path's
+/// tokens after lexing ([`Lowered::with_extern_paths`]): a path written with a
+/// replayed `$crate` has no text form that lexes back to it.
+fn placeholder(name: &str) -> String {
+    format!("__kane_extern_{name}")
+}
+
+/// Replace each placeholder identifier by its path.
+fn substitute(ts: TokenStream, paths: &BTreeMap<String, TokenStream>) -> TokenStream {
+    ts.into_iter()
+        .flat_map(|t| -> Vec<TokenTree> {
+            match t {
+                TokenTree::Ident(i) => match paths.get(&i.to_string()) {
+                    Some(p) => p.clone().into_iter().collect(),
+                    None => vec![TokenTree::Ident(i)],
+                },
+                TokenTree::Group(g) => {
+                    let mut n = Group::new(g.delimiter(), substitute(g.stream(), paths));
+                    n.set_span(g.span());
+                    vec![TokenTree::Group(n)]
+                }
+                other => vec![other],
+            }
+        })
+        .collect()
+}
+
+/// The text of a Rust path, as the generated code writes it.
+fn path_text(p: &syn::Path) -> String {
+    p.to_token_stream().to_string()
+}
+
+impl Lowered {
+    /// Generated code with every `extern fn`'s placeholder replaced by its path.
+    pub fn with_extern_paths(&self, code: TokenStream) -> TokenStream {
+        if self.externs.is_empty() {
+            return code;
+        }
+        let paths: BTreeMap<String, TokenStream> = self
+            .externs
+            .iter()
+            .map(|(n, e)| (placeholder(n), e.tokens.clone()))
+            .collect();
+        substitute(code, &paths)
+    }
+
+    /// `extern fn name(x, ..) = path where d(x) = f, ..;`.
+    pub(super) fn extern_fn(&mut self, decl: ExternFnDecl) -> Lowering<()> {
+        let name = decl.name.to_string();
+        let path = path_text(&decl.path);
+        let arity = decl.args.len();
+        let me = Extern {
+            path: path.clone(),
+            arity,
+            tokens: decl.path.to_token_stream(),
+        };
+        if let Some(was) = self.externs.get(&name) {
+            if *was == me {
+                return Ok(());
+            }
+            return Err(err(
+                &decl.name,
+                format!(
+                    "`extern fn {name}` is declared twice, differently (`{}` of {} \
+                     argument(s) before): give one of them another name",
+                    was.path, was.arity
+                ),
+            ));
+        }
+        if VectorFn::of(&name).is_some() || self.scope.cx.function(&name).is_some() {
+            return Err(err(
+                &decl.name,
+                format!("`{name}` is a built-in function: give the `extern fn` another name"),
+            ));
+        }
+        for (i, a) in decl.args.iter().enumerate() {
+            if decl.args[..i].iter().any(|b| b == a) {
+                return Err(err(a, format!("argument `{a}` is named twice")));
+            }
+        }
+        let mut partials: Vec<Option<Func>> = vec![None; arity];
+        for (arg, dpath) in &decl.partials {
+            let Some(i) = decl.args.iter().position(|a| a == arg) else {
+                return Err(err(
+                    arg,
+                    format!(
+                        "`{arg}` is not an argument of `{name}`: `d(..)` names one of {}",
+                        decl.args
+                            .iter()
+                            .map(|a| format!("`{a}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            };
+            if partials[i].is_some() {
+                return Err(err(
+                    arg,
+                    format!("the derivative in `{arg}` is given twice"),
+                ));
+            }
+            partials[i] = Some(self.partial_function(dpath, arity)?);
+        }
+        let f = UserFunction {
+            name: name.clone(),
+            arity,
+            rust_path: placeholder(&name),
+            partials,
+            eval: None,
+        };
+        self.scope
+            .cx
+            .user_function(f)
+            .map_err(|e| core(&decl.name, e))?;
+        self.externs.insert(name.clone(), me);
+        self.sites.functions.insert(name, decl.name.span());
+        Ok(())
+    }
+
+    /// The function a `d(x) = path` names: an `extern fn` declared before (by name,
+    /// with the same number of arguments, so its own derivatives are known too), or a
+    /// new function of that path, named by its last segment, whose derivatives are
+    /// not given.
+    fn partial_function(&mut self, p: &syn::Path, arity: usize) -> Lowering<Func> {
+        let text = path_text(p);
+        let Some(last) = p.segments.last().map(|s| s.ident.to_string()) else {
+            return Err(err(p, "expected the path of a Rust function"));
+        };
+        if let Some(was) = self.externs.get(&last).cloned() {
+            let same = p.get_ident().is_some() || was.path == text;
+            if same
+                && was.arity == arity
+                && let Some(f) = self.scope.cx.function(&last)
+            {
+                return Ok(f);
+            }
+            return Err(err(
+                p,
+                format!(
+                    "`{last}` is already an `extern fn` of {} argument(s) at `{}`: a \
+                     derivative takes the function's {arity} argument(s); name another \
+                     function, or declare this one as `extern fn` first",
+                    was.arity, was.path
+                ),
+            ));
+        }
+        if self.scope.cx.function(&last).is_some() || VectorFn::of(&last).is_some() {
+            return Err(err(
+                p,
+                format!(
+                    "`{last}` is a built-in function: a derivative of an `extern fn` is a \
+                     Rust function of its own (declare it as `extern fn` to name it)"
+                ),
+            ));
+        }
+        let f = UserFunction {
+            name: last.clone(),
+            arity,
+            rust_path: placeholder(&last),
+            partials: vec![None; arity],
+            eval: None,
+        };
+        let h = self.scope.cx.user_function(f).map_err(|e| core(p, e))?;
+        self.externs.insert(
+            last.clone(),
+            Extern {
+                path: text,
+                arity,
+                tokens: p.to_token_stream(),
+            },
+        );
+        self.sites.functions.insert(last, p.span_of_last());
+        Ok(h)
+    }
+}
+
+/// The span of a path's last segment.
+trait LastSpan {
+    fn span_of_last(&self) -> proc_macro2::Span;
+}
+
+impl LastSpan for syn::Path {
+    fn span_of_last(&self) -> proc_macro2::Span {
+        self.segments
+            .last()
+            .map_or_else(proc_macro2::Span::call_site, |s| s.ident.span())
+    }
+}

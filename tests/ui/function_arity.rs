@@ -1,0 +1,16 @@
+// `hypot` takes two arguments.
+kane::model! {
+    model Cart {
+        parameters { m, k }
+        coordinates { q }
+        speeds { u }
+        rate(q) = u;
+        point P = O + q*N.x;
+        vel(P) = u*N.x;
+        particle cart { point: P, mass: m }
+        force(P) = -k*hypot(q)*N.x;
+        small { states: 1 [q, u] }
+    }
+}
+
+fn main() {}
