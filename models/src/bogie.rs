@@ -41,10 +41,10 @@ kane::model! {
     /// include it.
     pub model BogieFrame {
         include crate::wheelset::WheelsetOnRails as lead {
-            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A
+            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A, mu, k_f, delta_f
         };
         include crate::wheelset::WheelsetOnRails as trail {
-            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A
+            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A, mu, k_f, delta_f
         };
         parameters {
             /// Lateral primary stiffness (each side of each wheelset).
@@ -106,6 +106,7 @@ kane::model! {
         }
         force(G_f) = -(k_sy*y_f + c_sy*v_f)*N.y;
         torque(F) = -(k_spsi*psi_f + c_spsi*w_f)*N.z;
+        emit { second_order, state_matrix, nonlinear, jacobian }
     }
 }
 
@@ -126,6 +127,9 @@ impl Bogie {
             f22: w.f22,
             f33: w.f33,
             W_A: w.W_A,
+            mu: w.mu,
+            k_f: w.k_f,
+            delta_f: w.delta_f,
             k_y: w.k_y,
             c_y: w.c_y,
             k_psi: w.k_psi,

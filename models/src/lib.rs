@@ -14,6 +14,7 @@ pub mod bogie;
 pub mod claims;
 pub mod errata;
 pub mod figures;
+pub mod hunting;
 pub mod onset;
 pub mod plot;
 pub mod reference;

@@ -97,11 +97,11 @@ kane::model! {
     /// yaws and rolls, and the secondary suspension between each frame and the car body.
     pub model Vehicle {
         include crate::vehicle::RollingBogieFrame as front {
-            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A,
+            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A, mu, k_f, delta_f,
             k_y, c_y, k_psi, c_psi, m_f, I_f, l, I_fx, k_pz, d_p
         };
         include crate::vehicle::RollingBogieFrame as rear {
-            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A,
+            a, r0, lambda, m, I1, I2, f11, f12, f22, f33, W_A, mu, k_f, delta_f,
             k_y, c_y, k_psi, c_psi, m_f, I_f, l, I_fx, k_pz, d_p
         };
         parameters {
@@ -195,6 +195,9 @@ impl Vehicle {
             f22: b.f22,
             f33: b.f33,
             W_A: b.W_A,
+            mu: b.mu,
+            k_f: b.k_f,
+            delta_f: b.delta_f,
             k_y: b.k_y,
             c_y: b.c_y,
             k_psi: b.k_psi,

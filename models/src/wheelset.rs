@@ -56,6 +56,14 @@ kane::model! {
             f33: "N",
             /// Axle load, including the wheelset's weight.
             W_A: "N",
+            /// Wheel-rail friction coefficient of the creep saturation (nonlinear
+            /// equations only; 0.3 in the nonlinear-hunting literature).
+            mu: "1",
+            /// Lateral stiffness of the rail at flange contact (1.46e7 N/m, the
+            /// classical value of the nonlinear-hunting literature).
+            k_f: "N/m",
+            /// Flange clearance (9.1 mm), positive: inside it the flange force is zero.
+            delta_f: "m",
         }
         /// Forward speed on the track.
         speed V: "m/s";
@@ -88,11 +96,31 @@ kane::model! {
         let xi_1R = dot(vel(Q), r.x)/V;
         let xi_2R = dot(vel(Q), r.y)/V;
         let xi_spR = dot(ang_vel(D), r.z)/V;
-        force(P) = -f33*xi_1L*l.x - (f11*xi_2L + f12*xi_spL)*l.y;
-        torque(D) = (f12*xi_2L - f22*xi_spL)*l.z;
-        force(Q) = -f33*xi_1R*r.x - (f11*xi_2R + f12*xi_spR)*r.y;
-        torque(D) = (f12*xi_2R - f22*xi_spR)*r.z;
-        force(G) = -W_A*N.z;
+        // Kalker's linear creep forces and spin moments, eqs (51)-(60).
+        let F_xL = -f33*xi_1L;
+        let F_yL = -(f11*xi_2L + f12*xi_spL);
+        let M_zL = f12*xi_2L - f22*xi_spL;
+        let F_xR = -f33*xi_1R;
+        let F_yR = -(f11*xi_2R + f12*xi_spR);
+        let M_zR = f12*xi_2R - f22*xi_spR;
+        // Creep saturation (Shen, Hedrick and Elkins 1983): the linear forces and
+        // moment times eps(beta), beta the resultant over mu N, N = W_A / 2;
+        // eps = 1 - beta/3 + beta^2/27 = (beta - beta^2/3 + beta^3/27)/beta up to
+        // beta = 3, 1/beta above. Only in the nonlinear equations: with the
+        // conicity small, the resultant vanishes at the operating point, where
+        // hypot has no linearisation (it is |lambda|-like); the exact-in-lambda
+        // Jacobian carries the saturation at the operating point.
+        let beta_L = hypot(F_xL, F_yL)/(mu*W_A/2);
+        let beta_R = hypot(F_xR, F_yR)/(mu*W_A/2);
+        let sat_L = nonlinear_only(select(beta_L <= 3, pow(beta_L, 2)/27 - beta_L/3, 1/beta_L - 1));
+        let sat_R = nonlinear_only(select(beta_R <= 3, pow(beta_R, 2)/27 - beta_R/3, 1/beta_R - 1));
+        force(P) = (1 + sat_L)*(F_xL*l.x + F_yL*l.y);
+        torque(D) = (1 + sat_L)*M_zL*l.z;
+        force(Q) = (1 + sat_R)*(F_xR*r.x + F_yR*r.y);
+        torque(D) = (1 + sat_R)*M_zR*r.z;
+        // Flange contact: the rail's lateral stiffness beyond the clearance (zero in
+        // the linear equations, the operating point being inside the band).
+        force(G) = -W_A*N.z - k_f*deadzone(y, delta_f)*N.y;
         body wheelset { frame: D, center: G, mass: m, inertia: principal(B, I1, I2, I1) }
         small { states: 1 [psi, phi, y, u3, u5], lambda: 1 [lambda] }
     }
@@ -121,6 +149,7 @@ kane::model! {
         time t;
         force(G) = -(2*k_x*(x - V*t) + 2*c_x*(u4 - V))*N.x - (2*k_y*y + 2*c_y*u5)*N.y;
         torque(D) = -(k_psi*psi + c_psi*u3)*N.z;
+        emit { second_order, state_matrix, nonlinear, jacobian }
     }
 }
 
@@ -206,9 +235,10 @@ kane::model! {
 
 /// The section 5 parameters (Ahmadian and Yang 1998): `b = 1 m`,
 /// `k_x = k_y = 8.67e4 N/m`, `c_x = c_y = 2.1e4 N s/m`, `k_psi = 2 b^2 k_x`,
-/// `c_psi = 2 b^2 c_x` (eq. (70)), `W_A = 38492.4 N`.
+/// `c_psi = 2 b^2 c_x` (eq. (70)), `W_A = 38492.4 N`; for the nonlinear contact of
+/// [`Wheelset`] (not in the paper) `mu = 0.3`, `k_f = 1.46e7 N/m`, `delta_f = 9.1 mm`.
 macro_rules! paper_parameters {
-    ($t:ident) => {
+    ($t:ident $(, $extra:ident: $value:expr)*) => {
         impl $t {
             /// The parameters of the paper's section 5.
             pub fn paper() -> Self {
@@ -232,12 +262,13 @@ macro_rules! paper_parameters {
                     k_psi: 2.0 * b * b * k_x,
                     c_psi: 2.0 * b * b * c_x,
                     W_A: 38492.4,
+                    $($extra: $value,)*
                 }
             }
         }
     };
 }
-paper_parameters!(Wheelset);
+paper_parameters!(Wheelset, mu: 0.3, k_f: 1.46e7, delta_f: 9.1e-3);
 
 impl WheelsetOnRails {
     /// The parameters of the paper's section 5 that the wheelset on the rails uses.
@@ -255,6 +286,9 @@ impl WheelsetOnRails {
             f22: w.f22,
             f33: w.f33,
             W_A: w.W_A,
+            mu: w.mu,
+            k_f: w.k_f,
+            delta_f: w.delta_f,
         }
     }
 }

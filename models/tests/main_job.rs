@@ -8,8 +8,11 @@ use std::process::Command;
 
 use serde_json::Value;
 
+/// The job without its nonlinear part (minutes in the test profile; that part is
+/// checked by `tests/nonlinear.rs`).
 fn job<S: AsRef<OsStr>>(args: &[S]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_wheelset"))
+        .arg("--skip-nonlinear")
         .args(args)
         .output()
         .expect("the main job runs");

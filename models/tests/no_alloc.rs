@@ -25,18 +25,22 @@ fn generated_functions_do_not_allocate() {
             let k = w.stiffness_matrix(v).unwrap();
             let dx = w.linear_rhs(v, &s).unwrap();
             let nl = w.rhs(v, 0.5, &x).unwrap();
-            std::hint::black_box((a, m, c, k, dx, nl));
+            let j = w.jacobian(v, 0.5, &x).unwrap();
+            std::hint::black_box((a, m, c, k, dx, nl, j));
         }
     });
     assert_eq!(info.count_total, 0, "{info:?}");
     // The bogie's twelve states and closed-form state matrix too.
     let b = Bogie::paper();
     let _ = b.state_matrix(40.0);
+    let xb = SVector::<f64, 20>::from_fn(|i, _| 1e-3 * (i as f64).sin());
+    let _ = b.rhs(40.0, 0.0, &xb);
     let info = allocation_counter::measure(|| {
         for v in [20.0, 40.0] {
             let a = b.state_matrix(v).unwrap();
             let k = b.stiffness_matrix(v).unwrap();
-            std::hint::black_box((a, k));
+            let nl = b.rhs(v, 0.0, &xb).unwrap();
+            std::hint::black_box((a, k, nl));
         }
     });
     assert_eq!(info.count_total, 0, "{info:?}");

@@ -55,6 +55,7 @@ mod kernel;
 mod modes;
 pub mod ode;
 mod options;
+pub mod periodic;
 mod roots;
 mod routh;
 mod scale;

@@ -140,6 +140,38 @@ pub fn model(p: Parts<'_>) -> TokenStream {
     } else {
         quote!()
     };
+    let flow_impl = match p.nonlinear_state_names {
+        Some(names) if low.forms.jacobian => {
+            let n = names.len();
+            let dvector = quote!(::kane::__private::nalgebra::DVector<f64>);
+            let dmatrix = quote!(::kane::__private::nalgebra::DMatrix<f64>);
+            let svector = quote!(::kane::SVector<f64, #n>);
+            quote! {
+                /// The nonlinear equations as a flow in the speed parameter, for
+                /// periodic orbits and their continuation
+                /// (`kane::core::analysis::periodic`).
+                impl ::kane::core::analysis::periodic::Flow for #name {
+                    fn rhs(&mut self, p: f64, t: f64, x: &#dvector) -> ::core::result::Result<#dvector, ::std::string::String> {
+                        if x.len() != #n {
+                            return ::core::result::Result::Err(::std::format!("a state of size {} for {} states", x.len(), #n));
+                        }
+                        let s = <#svector>::from_column_slice(x.as_slice());
+                        let d = #name::rhs(self, p, t, &s).map_err(|e| e.to_string())?;
+                        ::core::result::Result::Ok(<#dvector>::from_column_slice(d.as_slice()))
+                    }
+                    fn jacobian(&mut self, p: f64, t: f64, x: &#dvector) -> ::core::result::Result<#dmatrix, ::std::string::String> {
+                        if x.len() != #n {
+                            return ::core::result::Result::Err(::std::format!("a state of size {} for {} states", x.len(), #n));
+                        }
+                        let s = <#svector>::from_column_slice(x.as_slice());
+                        let j = #name::jacobian(self, p, t, &s).map_err(|e| e.to_string())?;
+                        ::core::result::Result::Ok(<#dmatrix>::from_column_slice(#n, #n, j.as_slice()))
+                    }
+                }
+            }
+        }
+        _ => quote!(),
+    };
     quote! {
         #(#model_docs)*
         #[doc = ""]
@@ -177,5 +209,6 @@ pub fn model(p: Parts<'_>) -> TokenStream {
         }
 
         #state_impl
+        #flow_impl
     }
 }

@@ -27,6 +27,10 @@ pub struct Args {
     /// Compute no figures (and so check no section 5 claims).
     #[arg(long)]
     pub no_figures: bool,
+    /// Leave out the nonlinear hunting analysis (continuation of the hunting orbits
+    /// and the stepwise simulation, about 40 s in release).
+    #[arg(long)]
+    pub skip_nonlinear: bool,
     /// One wheelset sweep (critical speed against a parameter, every model) as CSV.
     #[arg(long, value_name = "NAME=LO:HI[:N]", conflicts_with = "bogie_sweep")]
     pub sweep: Option<String>,

@@ -61,7 +61,7 @@ fn by_key(rows: &[Row], f: impl Fn(&Row) -> Value) -> Value {
     Value::Object(m)
 }
 
-pub fn render(r: &Results, written: &Written) -> String {
+pub fn render(r: &Results, written: &Written, nonlinear: &Value) -> String {
     let mode = match &r.bogie_mode {
         Ok(m) => {
             let mut o = Map::new();
@@ -115,6 +115,7 @@ pub fn render(r: &Results, written: &Written) -> String {
             "stability_ms": stability(&r.wagon.stability, 1.0),
         },
         "bicycle": { "stability_ms": stability(&r.bicycle, 1.0) },
+        "nonlinear": nonlinear,
         "figures": figures,
         "claims": claims,
         "files": written.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),

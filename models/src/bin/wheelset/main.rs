@@ -3,12 +3,15 @@
 //! erratum's effect on the critical speed, the critical-speed table by both routes
 //! (eigenvalues and Routh-Hurwitz, certified over the speed range) with every
 //! stability window, the bogie's critical speed and mode at onset, the wagon's
-//! windows, the bicycle's weave and capsize speeds, and the paper's section 5 claims
-//! checked on Figures 5-7; writes the figures (CSV and SVG), the root loci and the
-//! bicycle's eigenvalues to the output folder.
+//! windows, the bicycle's weave and capsize speeds, the paper's section 5 claims
+//! checked on Figures 5-7, and the nonlinear hunting of the wheelset and the bogie
+//! (Hopf type, folds, nonlinear critical speed by continuation and by simulation, the
+//! orbit at 1.1 times the linear critical speed); writes the figures (CSV and SVG),
+//! the root loci, the bicycle's eigenvalues and the bifurcation diagrams to the
+//! output folder.
 //!
 //! ```text
-//! wheelset [--json] [--out DIR] [--points N] [--no-figures]
+//! wheelset [--json] [--out DIR] [--points N] [--no-figures] [--skip-nonlinear]
 //! wheelset --sweep NAME=LO:HI[:N] [--json] [--out DIR]        one wheelset sweep
 //! wheelset --bogie-sweep NAME=LO:HI[:N] [--json] [--out DIR]  one bogie sweep
 //! ```
@@ -21,6 +24,7 @@ mod args;
 mod compute;
 mod files;
 mod json;
+mod nonlinear;
 mod text;
 
 use std::path::{Path, PathBuf};
@@ -206,16 +210,30 @@ fn main() -> ExitCode {
         Ok(r) => r,
         Err(e) => return refuse(e),
     };
-    let written = if args.no_figures {
+    let hunting = if args.skip_nonlinear {
+        Vec::new()
+    } else {
+        nonlinear::compute()
+    };
+    let mut written = if args.no_figures {
         Written::default()
     } else {
         write_all(&dir, &results, points)
     };
+    if !args.no_figures {
+        nonlinear::write(&dir, &hunting, &mut written);
+    }
     if args.json {
-        println!("{}", json::render(&results, &written));
-    } else if let Err(e) = text::print(&results, &written) {
-        eprintln!("wheelset: {e}");
-        return ExitCode::FAILURE;
+        println!(
+            "{}",
+            json::render(&results, &written, &nonlinear::json(&hunting))
+        );
+    } else {
+        if let Err(e) = text::print(&results, &written) {
+            eprintln!("wheelset: {e}");
+            return ExitCode::FAILURE;
+        }
+        nonlinear::print(&hunting);
     }
     finish(&written)
 }

@@ -1,0 +1,76 @@
+//! The nonlinear equations: the generated `rhs` and `jacobian` of the wheelset and
+//! the bogie (saturated creep, flange), 10 s of the bogie simulated on its hunting
+//! orbit, and the wheelset's bifurcation diagram (Hopf point to past the flange).
+//! The bogie's diagram takes about 18 s per run, so the main job reports its time
+//! instead (`cargo run --release -p models --bin wheelset`).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use kane::SVector;
+use kane::core::analysis::ode::{Control, OdeOptions, integrate};
+use models::hunting::{bogie_setup, branch_options, cycle_at, hunting, wheelset_setup};
+use models::{Bogie, Wheelset};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let w = Wheelset::paper();
+    let x = SVector::<f64, 8>::from_column_slice(&[0.0, 4e-3, 0.0, 2e-3, 3e-4, 0.0, 0.01, -0.02]);
+    let mut g = c.benchmark_group("nonlinear_eval");
+    g.bench_function("wheelset_rhs", |b| {
+        b.iter(|| black_box(w.rhs(black_box(46.0), 0.0, &x).unwrap()))
+    });
+    g.bench_function("wheelset_jacobian", |b| {
+        b.iter(|| black_box(w.jacobian(black_box(46.0), 0.0, &x).unwrap()))
+    });
+    let bg = Bogie::paper();
+    let n = Bogie::NONLINEAR_STATE_NAMES.len();
+    assert_eq!(n, 20);
+    let xb = SVector::<f64, 20>::from_fn(|i, _| 1e-3 * ((i as f64) * 0.7).sin());
+    g.bench_function("bogie_rhs", |b| {
+        b.iter(|| black_box(bg.rhs(black_box(26.0), 0.0, &xb).unwrap()))
+    });
+    g.finish();
+
+    // 10 s of the bogie on its hunting orbit at 1.1 times the linear critical speed.
+    let h = hunting(&bg, &bogie_setup(&bg, 35.0), &branch_options()).unwrap();
+    let lead_y = Bogie::NONLINEAR_STATE_NAMES
+        .iter()
+        .position(|s| *s == "lead_y")
+        .unwrap();
+    let cycle = cycle_at(&bg, &h, lead_y, bg.delta_f, 1.1 * h.linear_critical).unwrap();
+    let x0 = SVector::<f64, 20>::from_column_slice(cycle.orbit.x0.as_slice());
+    let v = cycle.speed;
+    let opts = OdeOptions::default();
+    let run = || {
+        integrate(
+            |t, s: &SVector<f64, 20>| bg.rhs(v, t, s),
+            0.0,
+            x0,
+            10.0,
+            &opts,
+            |_, _| [],
+            |_| Control::Continue,
+        )
+        .unwrap()
+    };
+    let o = run();
+    println!(
+        "bogie, 10 s on the hunting orbit at {v:.3} m/s (rtol 1e-8): {} steps, {} rejected, {} evaluations",
+        o.steps, o.rejected, o.evaluations
+    );
+    let mut g = c.benchmark_group("simulation");
+    g.sample_size(20);
+    g.bench_function("bogie_10_s_on_the_hunting_orbit", |b| {
+        b.iter(|| black_box(run()))
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("bifurcation_diagram");
+    g.sample_size(10);
+    g.bench_function("wheelset_hopf_to_60_m_s", |b| {
+        b.iter(|| black_box(hunting(&w, &wheelset_setup(&w, 60.0), &branch_options()).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,378 @@
+//! Nonlinear hunting: the Hopf point of the nonlinear equations (their exact
+//! Jacobian at the centred running state, exact in the conicity), the branch of
+//! hunting orbits continued from it, its folds and stable part, the nonlinear
+//! critical speed (the lowest speed with a stable hunting orbit), the orbit at a
+//! given speed, and the stepwise simulation that cross-checks the critical speed.
+//! Generic over any model whose expansion emits `jacobian` (it implements
+//! [`Flow`]); the wheelset and the bogie are the shipped ones.
+
+use kane::LinearModel;
+use kane::SVector;
+use kane::core::analysis::DVector;
+use kane::core::analysis::ode::{Control, Observation, OdeError, OdeOptions, integrate};
+use kane::core::analysis::periodic::{
+    Branch, BranchOptions, Flow, Hopf, HopfType, Orbit, OrbitError, OrbitOptions, OrbitSpec,
+    continue_from_hopf, hopf_point, orbit,
+};
+
+/// What to measure on a model.
+#[derive(Clone, Debug)]
+pub struct HuntingSetup<'a> {
+    /// `NONLINEAR_STATE_NAMES`.
+    pub names: &'a [&'a str],
+    /// The section: a lateral velocity (the orbit starts at its turning point).
+    pub section: &'a str,
+    /// The lateral displacement whose extremum is the amplitude.
+    pub amplitude: &'a str,
+    /// The flange clearance: an orbit whose amplitude exceeds it touches the flange.
+    pub clearance: f64,
+    /// The speed range searched and continued in.
+    pub range: (f64, f64),
+    /// The continuation stops when the amplitude exceeds this.
+    pub bound: f64,
+}
+
+/// An orbit at a chosen speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CycleAt {
+    /// The speed.
+    pub speed: f64,
+    /// The amplitude: the largest `|y|` over the orbit.
+    pub amplitude: f64,
+    /// The frequency, `1 / T`.
+    pub frequency_hz: f64,
+    /// Whether the amplitude exceeds the flange clearance.
+    pub flange: bool,
+    /// The orbit.
+    pub orbit: Orbit,
+}
+
+/// The nonlinear stability of a model.
+#[derive(Clone, Debug)]
+pub struct Hunting {
+    /// The orbit specification read off the Jacobian at the centred state.
+    pub spec: OrbitSpec,
+    /// The certified linear critical speed (first order in the states and the
+    /// conicity).
+    pub linear_critical: f64,
+    /// The Hopf point of the nonlinear equations (exact in the conicity).
+    pub hopf: Hopf,
+    /// The branch of hunting orbits.
+    pub branch: Branch,
+    /// Its folds.
+    pub folds: Vec<f64>,
+    /// The lowest speed with a stable hunting orbit.
+    pub nonlinear_critical: Option<f64>,
+}
+
+impl Hunting {
+    /// Sub- or supercritical.
+    pub fn kind(&self) -> HopfType {
+        self.branch.kind
+    }
+}
+
+/// The Hopf point and the branch of a model.
+///
+/// # Errors
+/// No Hopf point in the range, a linear analysis that fails, the first orbits of
+/// the branch not converging ([`OrbitError`]).
+pub fn hunting<M: Flow + LinearModel + Clone>(
+    model: &M,
+    setup: &HuntingSetup<'_>,
+    opts: &BranchOptions,
+) -> Result<Hunting, OrbitError> {
+    let n = setup.names.len();
+    let idx = |s: &str| {
+        setup
+            .names
+            .iter()
+            .position(|m| *m == s)
+            .ok_or_else(|| OrbitError::BadSpec {
+                what: format!("no state `{s}`"),
+            })
+    };
+    let (section, amplitude) = (idx(setup.section)?, idx(setup.amplitude)?);
+    let linear_critical = model
+        .critical_speed(setup.range.0, setup.range.1)
+        .map_err(|e| OrbitError::Eigen {
+            what: e.to_string(),
+        })?
+        .speed;
+    let mut m = model.clone();
+    let base = DVector::zeros(n);
+    let j = m
+        .jacobian(linear_critical, 0.0, &base)
+        .map_err(|e| OrbitError::Eigen { what: e })?;
+    let spec = OrbitSpec::from_equilibrium(&j, base, section)?;
+    let hopf = hopf_point(&mut m, &spec, setup.range.0, setup.range.1, 64)?;
+    let mut o = opts.clone();
+    o.amplitude = amplitude;
+    o.range = setup.range;
+    o.bound = Some((amplitude, setup.bound));
+    let branch = continue_from_hopf(&mut m, &spec, &hopf, &o)?;
+    Ok(Hunting {
+        spec,
+        linear_critical,
+        folds: branch.folds.clone(),
+        nonlinear_critical: branch.lowest_stable(),
+        hopf,
+        branch,
+    })
+}
+
+/// The stable orbit of the branch at `speed`: the two stable orbits that bracket it
+/// interpolated, then solved by shooting at exactly that speed.
+///
+/// # Errors
+/// [`OrbitError::NoHopf`] when the stable part of the branch does not reach the
+/// speed; a shooting failure.
+pub fn cycle_at<M: Flow + Clone>(
+    model: &M,
+    h: &Hunting,
+    amplitude: usize,
+    clearance: f64,
+    speed: f64,
+) -> Result<CycleAt, OrbitError> {
+    let pts = &h.branch.points;
+    let pair = pts.windows(2).find(|w| {
+        w[0].orbit.stable
+            && w[1].orbit.stable
+            && (w[0].orbit.p - speed) * (w[1].orbit.p - speed) <= 0.0
+    });
+    let Some(w) = pair else {
+        return Err(OrbitError::NoHopf {
+            lo: speed,
+            hi: speed,
+        });
+    };
+    let (a, b) = (&w[0].orbit, &w[1].orbit);
+    let s = if b.p != a.p {
+        (speed - a.p) / (b.p - a.p)
+    } else {
+        0.0
+    };
+    let guess = &a.x0 + (&b.x0 - &a.x0) * s;
+    let period = a.period + (b.period - a.period) * s;
+    let mut m = model.clone();
+    let o = orbit(
+        &mut m,
+        &h.spec,
+        speed,
+        &guess,
+        period,
+        &OrbitOptions::default(),
+    )?;
+    let amp = o.peak[amplitude];
+    Ok(CycleAt {
+        speed,
+        amplitude: amp,
+        frequency_hz: 1.0 / o.period,
+        flange: amp > clearance,
+        orbit: o,
+    })
+}
+
+/// One speed of the stepwise simulation: the speed, the last window's peak
+/// amplitude, the seconds simulated there.
+pub type StepwiseStage = (f64, f64, f64);
+
+/// The stepwise simulation of the nonlinear critical speed: start on `start` (a
+/// stable orbit) and lower the speed by `step` at a time. At each speed the motion
+/// is simulated period by period (windows of the start's period) until it settles
+/// (the peak of component `amplitude` over a window changes by less than `1e-3` of
+/// itself over ten windows: a cycle exists there) or dies (the peak falls below half
+/// of what it was when the speed was set), at most `max_time` seconds (then it died
+/// if the peak is still falling). Near a fold the stable cycle attracts slowly (a
+/// multiplier near 1), so a fixed settling time would let the amplitude lag and the
+/// cycle appear to survive below the fold. Each speed restarts at `t = 0` with the
+/// components the orbit leaves out (forward position, spin) at their base values.
+/// Returns the midpoint of the last speed where it settled and the first where it
+/// died, and the trace `(speed, settled peak or the last peak, seconds simulated)`.
+///
+/// # Errors
+/// An integration failure; [`OdeError::TooManySteps`] when it never dies above
+/// `lowest` (`t` = the lowest speed tried).
+#[allow(clippy::too_many_arguments)]
+pub fn stepwise_critical<const N: usize, E: std::fmt::Display>(
+    mut rhs: impl FnMut(f64, f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    spec: &OrbitSpec,
+    start: &Orbit,
+    amplitude: usize,
+    step: f64,
+    max_time: f64,
+    lowest: f64,
+) -> Result<(f64, Vec<StepwiseStage>), OdeError> {
+    let mut x = SVector::<f64, N>::from_column_slice(start.x0.as_slice());
+    let keep: Vec<bool> = (0..N)
+        .map(|i| spec.periodic.contains(&i) || spec.slaved.iter().any(|s| s.0 == i))
+        .collect();
+    let opts = OdeOptions {
+        rtol: 1e-8,
+        atol: 1e-11,
+        ..OdeOptions::default()
+    };
+    let window = start.period;
+    let mut p = start.p;
+    let mut trace = Vec::new();
+    while p >= lowest {
+        for i in 0..N {
+            if !keep[i] {
+                x[i] = spec.base[i];
+            }
+        }
+        let mut peaks: Vec<f64> = Vec::new();
+        let mut t = 0.0;
+        let verdict = loop {
+            let mut peak = 0.0_f64;
+            let f = |tt: f64, s: &SVector<f64, N>| rhs(p, tt, s);
+            let out = integrate(
+                f,
+                t,
+                x,
+                t + window,
+                &opts,
+                |_, _| [],
+                |o| {
+                    if let Observation::Step(d) = o {
+                        for k in 1..=4 {
+                            let tt = d.t0() + (d.t1() - d.t0()) * f64::from(k) / 4.0;
+                            peak = peak.max(d.at(tt)[amplitude].abs());
+                        }
+                    }
+                    Control::Continue
+                },
+            )?;
+            x = out.x;
+            t += window;
+            peaks.push(peak);
+            let k = peaks.len();
+            if peak < 0.5 * peaks[0] {
+                break false;
+            }
+            if k > 10 && (peak - peaks[k - 11]).abs() < 1e-3 * peak {
+                break true;
+            }
+            if t >= max_time {
+                break !(k > 10 && peak < peaks[k - 11]);
+            }
+        };
+        let last = peaks.last().copied().unwrap_or(0.0);
+        trace.push((p, last, t));
+        if !verdict {
+            return Ok((p + 0.5 * step, trace));
+        }
+        p -= step;
+    }
+    Err(OdeError::TooManySteps {
+        t: p,
+        steps: trace.len(),
+    })
+}
+
+/// The setups of the shipped models: the wheelset (`y`, section `u5`) and the bogie
+/// (the leading wheelset's `lead_y`, section `lead_u5`), the flange clearance of
+/// their parameters, continued up to `hi` m/s and 1.3 clearances.
+pub fn wheelset_setup(w: &crate::Wheelset, hi: f64) -> HuntingSetup<'static> {
+    HuntingSetup {
+        names: &crate::Wheelset::NONLINEAR_STATE_NAMES,
+        section: "u5",
+        amplitude: "y",
+        clearance: w.delta_f,
+        range: (1.0, hi),
+        bound: 1.3 * w.delta_f,
+    }
+}
+
+/// See [`wheelset_setup`].
+pub fn bogie_setup(b: &crate::Bogie, hi: f64) -> HuntingSetup<'static> {
+    HuntingSetup {
+        names: &crate::Bogie::NONLINEAR_STATE_NAMES,
+        section: "lead_u5",
+        amplitude: "lead_y",
+        clearance: b.delta_f,
+        range: (1.0, hi),
+        bound: 1.3 * b.delta_f,
+    }
+}
+
+/// The branch options the shipped models use: first orbit at 0.1 mm, steps up to
+/// 0.2 (scaled).
+pub fn branch_options() -> BranchOptions {
+    let mut o = BranchOptions::new(0, 1e-4, (1.0, 300.0));
+    o.max_step = 0.2;
+    o
+}
+
+/// One branch of a bifurcation diagram: a label (`mu = 0.3`), the branch and the
+/// components whose amplitudes it shows (`("lead_y", index)`).
+pub struct DiagramBranch<'a> {
+    /// Legend prefix.
+    pub label: String,
+    /// The branch.
+    pub branch: &'a Branch,
+    /// The components shown, with their names.
+    pub components: Vec<(&'a str, usize)>,
+}
+
+/// The bifurcation diagram: amplitude (largest `|y|` over the orbit, mm) against
+/// speed, the stable and the unstable parts of each branch as separate series, with
+/// the marks given (linear critical speed, Hopf point, fold).
+pub fn diagram_panel(
+    title: &str,
+    branches: &[DiagramBranch<'_>],
+    marks: &[(String, f64)],
+) -> crate::plot::Panel {
+    let mut series = Vec::new();
+    for b in branches {
+        for &(name, i) in &b.components {
+            for stable in [true, false] {
+                let points = b
+                    .branch
+                    .points
+                    .iter()
+                    .map(|pt| {
+                        let o = &pt.orbit;
+                        (o.p, (o.stable == stable).then_some(o.peak[i] * 1e3))
+                    })
+                    .collect();
+                series.push(crate::plot::Series {
+                    name: format!(
+                        "{} {name}, {}",
+                        b.label,
+                        if stable { "stable" } else { "unstable" }
+                    ),
+                    points,
+                    dots: !stable,
+                });
+            }
+        }
+    }
+    crate::plot::Panel {
+        title: title.to_string(),
+        x_label: "speed [m/s]".into(),
+        y_label: "hunting amplitude max |y| [mm]".into(),
+        log_x: false,
+        series,
+        marks: marks.to_vec(),
+        zero_line: false,
+        y_range: None,
+    }
+}
+
+/// The diagram's data as CSV: one row per orbit and component.
+pub fn diagram_csv(branches: &[DiagramBranch<'_>]) -> String {
+    let mut out = String::from("branch,component,speed_m_s,amplitude_m,period_s,stable\n");
+    for b in branches {
+        for &(name, i) in &b.components {
+            for pt in &b.branch.points {
+                let o = &pt.orbit;
+                out.push_str(&format!(
+                    "{},{name},{:.9},{:.9e},{:.9},{}\n",
+                    b.label, o.p, o.peak[i], o.period, o.stable
+                ));
+            }
+        }
+    }
+    out
+}
