@@ -31,7 +31,7 @@ fn bench(c: &mut Criterion) {
     g.finish();
 
     // 10 s of the bogie on its hunting orbit at 1.1 times the linear critical speed.
-    let h = hunting(&bg, &bogie_setup(&bg, 35.0), &branch_options()).unwrap();
+    let h = hunting(&bg, &bogie_setup(&bg, 30.0), &branch_options()).unwrap();
     let lead_y = Bogie::NONLINEAR_STATE_NAMES
         .iter()
         .position(|s| *s == "lead_y")
@@ -57,17 +57,47 @@ fn bench(c: &mut Criterion) {
         "bogie, 10 s on the hunting orbit at {v:.3} m/s (rtol 1e-8): {} steps, {} rejected, {} evaluations",
         o.steps, o.rejected, o.evaluations
     );
+    // Looser, with the four flange kinks (each wheelset's y at +-delta_f) as events so
+    // that no step straddles one.
+    let names = Bogie::NONLINEAR_STATE_NAMES;
+    let trail_y = names.iter().position(|s| *s == "trail_y").unwrap();
+    let d = bg.delta_f;
+    let loose = OdeOptions {
+        rtol: 1e-6,
+        atol: 1e-9,
+        ..OdeOptions::default()
+    };
+    let run_loose = || {
+        integrate(
+            |t, s: &SVector<f64, 20>| bg.rhs(v, t, s),
+            0.0,
+            x0,
+            10.0,
+            &loose,
+            |_, s| [s[lead_y] - d, s[lead_y] + d, s[trail_y] - d, s[trail_y] + d],
+            |_| Control::Continue,
+        )
+        .unwrap()
+    };
+    let o = run_loose();
+    println!(
+        "bogie, 10 s (rtol 1e-6, flange events): {} steps, {} rejected, {} evaluations, {} events",
+        o.steps, o.rejected, o.evaluations, o.events
+    );
     let mut g = c.benchmark_group("simulation");
     g.sample_size(20);
     g.bench_function("bogie_10_s_on_the_hunting_orbit", |b| {
         b.iter(|| black_box(run()))
     });
+    g.bench_function("bogie_10_s_rtol_1e-6_flange_events", |b| {
+        b.iter(|| black_box(run_loose()))
+    });
     g.finish();
 
     let mut g = c.benchmark_group("bifurcation_diagram");
     g.sample_size(10);
-    g.bench_function("wheelset_hopf_to_60_m_s", |b| {
-        b.iter(|| black_box(hunting(&w, &wheelset_setup(&w, 60.0), &branch_options()).unwrap()))
+    g.bench_function("wheelset_hopf_to_55_m_s", |b| {
+        b.iter(|| black_box(hunting(&w, &wheelset_setup(&w, 55.0), &branch_options()).unwrap()))
     });
     g.finish();
 }

@@ -312,7 +312,7 @@ fn orbit_checks<const N: usize, M: Flow + Copy>(
 
 fn wheelset_hunting() -> (Wheelset, Hunting) {
     let w = Wheelset::paper();
-    let h = hunting(&w, &wheelset_setup(&w, 60.0), &branch_options()).unwrap();
+    let h = hunting(&w, &wheelset_setup(&w, 55.0), &branch_options()).unwrap();
     (w, h)
 }
 
@@ -422,7 +422,7 @@ fn without_saturation_and_flange_there_is_no_limit_cycle() {
 #[ignore = "the bogie's continuation and simulation; run with --ignored in release"]
 fn bogie_hunting_by_continuation_and_by_simulation() {
     let b = Bogie::paper();
-    let h = hunting(&b, &bogie_setup(&b, 35.0), &branch_options()).unwrap();
+    let h = hunting(&b, &bogie_setup(&b, 30.0), &branch_options()).unwrap();
     let names = Bogie::NONLINEAR_STATE_NAMES;
     let lead_y = names.iter().position(|s| *s == "lead_y").unwrap();
     let lead_u5 = names.iter().position(|s| *s == "lead_u5").unwrap();

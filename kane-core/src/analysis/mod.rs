@@ -51,6 +51,7 @@ mod charpoly;
 mod check;
 mod critical;
 mod error;
+mod illinois;
 mod kernel;
 mod modes;
 pub mod ode;

@@ -162,3 +162,23 @@ pub fn checked_matrix(
         __m
     }}
 }
+
+/// The opening checks of a function of the nonlinear state (`rhs`, `jacobian`): the
+/// parameters and speed it uses (bound as `__inputs`), the time, each state entry.
+pub fn nonlinear_checks(inputs: &TokenStream, uses_time: bool) -> TokenStream {
+    let tuse = if uses_time {
+        quote!()
+    } else {
+        quote!(let _ = t;)
+    };
+    quote! {
+        let _ = speed;
+        #tuse
+        let __inputs: &[(&str, f64)] = #inputs;
+        ::kane::core::runtime::check_inputs(__inputs)?;
+        ::kane::core::runtime::check_inputs(&[("t", t)])?;
+        for (name, v) in Self::NONLINEAR_STATE_NAMES.iter().zip(x.iter()) {
+            ::kane::core::runtime::check_inputs(&[(name, *v)])?;
+        }
+    }
+}

@@ -138,11 +138,7 @@ pub fn items(
     let vty = vector_ty(n);
     let jty = matrix_ty(n, n);
     let gty = matrix_ty(n_u, n);
-    let tuse = if uses_time {
-        quote!()
-    } else {
-        quote!(let _ = t;)
-    };
+    let checks = super::code::nonlinear_checks(&inputs, uses_time);
     Ok(quote! {
         /// The exact Jacobian `d rhs / d x` of the nonlinear equations at `(t, x)`,
         /// rows and columns in the order of `NONLINEAR_STATE_NAMES`, from symbolic
@@ -154,14 +150,7 @@ pub fn items(
         /// As [`Self::rhs`]: a non-finite input, a singular or ill-conditioned mass
         /// matrix, a non-finite entry.
         #vis fn jacobian(&self, speed: f64, t: f64, x: &#vty) -> ::core::result::Result<#jty, ::kane::core::Error> {
-            let _ = speed;
-            #tuse
-            let __inputs: &[(&str, f64)] = #inputs;
-            ::kane::core::runtime::check_inputs(__inputs)?;
-            ::kane::core::runtime::check_inputs(&[("t", t)])?;
-            for (name, v) in Self::NONLINEAR_STATE_NAMES.iter().zip(x.iter()) {
-                ::kane::core::runtime::check_inputs(&[(name, *v)])?;
-            }
+            #checks
             #bn
             let __m = #mval;
             let mut __a = #fval;

@@ -66,11 +66,7 @@ pub fn items(
         defs,
     );
     let (nqv, nuv) = (n_q, n_u);
-    let tuse = if uses_time {
-        quote!()
-    } else {
-        quote!(let _ = t;)
-    };
+    let checks = super::code::nonlinear_checks(&inputs, uses_time);
     Ok(quote! {
         #doc
         ///
@@ -80,14 +76,7 @@ pub fn items(
         /// below `kane::core::runtime::RCOND_MIN`; the state is in the error); a result
         /// that is not finite.
         #vis fn rhs(&self, speed: f64, t: f64, x: &#vty) -> ::core::result::Result<#vty, ::kane::core::Error> {
-            let _ = speed;
-            #tuse
-            let __inputs: &[(&str, f64)] = #inputs;
-            ::kane::core::runtime::check_inputs(__inputs)?;
-            ::kane::core::runtime::check_inputs(&[("t", t)])?;
-            for (name, v) in Self::NONLINEAR_STATE_NAMES.iter().zip(x.iter()) {
-                ::kane::core::runtime::check_inputs(&[(name, *v)])?;
-            }
+            #checks
             #bn
             let m = #mval;
             let mut f = #fval;

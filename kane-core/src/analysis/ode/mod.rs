@@ -532,41 +532,18 @@ fn locate<D: Dim, const K: usize>(
 where
     DefaultAllocator: Allocator<D>,
 {
-    let (mut a, mut b) = (dense.t0(), dense.t1());
-    let (mut fa, mut fb) = (ga, gb);
-    if fb == 0.0 {
+    let (a, b) = (dense.t0(), dense.t1());
+    if gb == 0.0 {
         return b;
     }
     let tol = opts.event_tolerance * a.abs().max(b.abs()).max(1.0);
-    let mut side = 0i8;
-    for _ in 0..200 {
-        if (b - a).abs() <= tol {
-            break;
-        }
-        let mut c = (a * fb - b * fa) / (fb - fa);
-        if !c.is_finite() || (c - a) * (c - b) > 0.0 {
-            c = 0.5 * (a + b);
-        }
-        let fc = events(c, &dense.at(c))[i];
-        if fc == 0.0 {
-            return c;
-        }
-        if (fc < 0.0) == (fb < 0.0) {
-            b = c;
-            fb = fc;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
-    }
     // The end on the far side of the zero, so the restart is past it.
-    b
+    crate::analysis::illinois::illinois(
+        |c| Some(events(c, &dense.at(c))[i]),
+        (a, ga),
+        (b, gb),
+        tol,
+        0.0,
+        200,
+    )
 }

@@ -380,43 +380,23 @@ fn folds(
             continue;
         }
         let from = &points[k - 1];
-        let (mut a, mut b) = (0.0, points[k].s - from.s);
-        let (mut fa, mut fb) = (ga, gb);
-        let mut best = if fa.abs() < fb.abs() {
+        let mut best = if ga.abs() < gb.abs() {
             from.orbit.p
         } else {
             points[k].orbit.p
         };
-        let mut side = 0i8;
-        for _ in 0..30 {
-            let mut c = (a * fb - b * fa) / (fb - fa);
-            if !c.is_finite() || c <= a.min(b) || c >= a.max(b) {
-                c = 0.5 * (a + b);
-            }
-            let Ok((s, t)) = along(flow, spec, w, from, c, opts) else {
-                break;
-            };
-            let fc = t[t.len() - 1];
-            best = s.orbit.p;
-            if fc.abs() < 1e-9 {
-                break;
-            }
-            if (fc < 0.0) == (fb < 0.0) {
-                b = c;
-                fb = fc;
-                if side == -1 {
-                    fa *= 0.5;
-                }
-                side = -1;
-            } else {
-                a = c;
-                fa = fc;
-                if side == 1 {
-                    fb *= 0.5;
-                }
-                side = 1;
-            }
-        }
+        crate::analysis::illinois::illinois(
+            |c| {
+                let (s, t) = along(flow, spec, w, from, c, opts).ok()?;
+                best = s.orbit.p;
+                Some(t[t.len() - 1])
+            },
+            (0.0, ga),
+            (points[k].s - from.s, gb),
+            0.0,
+            1e-9,
+            30,
+        );
         out.push(best);
         after.push(k);
     }

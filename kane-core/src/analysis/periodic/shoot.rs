@@ -46,6 +46,38 @@ pub struct Shot {
     pub range: Vec<(f64, f64)>,
 }
 
+/// The extent of an orbit in its first `n` components, sampled on the dense output
+/// at every step's end and three points inside it.
+struct Extent {
+    peak: DVector<f64>,
+    range: Vec<(f64, f64)>,
+}
+
+impl Extent {
+    fn new(x0: &DVector<f64>) -> Extent {
+        Extent {
+            peak: x0.abs(),
+            range: x0.iter().map(|v| (*v, *v)).collect(),
+        }
+    }
+
+    fn observe(&mut self, o: Observation<'_, nalgebra::Dyn>) -> Control {
+        if let Observation::Step(d) = o {
+            let n = self.peak.len();
+            for k in 1..=4 {
+                let t = d.t0() + (d.t1() - d.t0()) * f64::from(k) / 4.0;
+                let z = d.at(t);
+                for i in 0..n {
+                    self.peak[i] = self.peak[i].max(z[i].abs());
+                    self.range[i].0 = self.range[i].0.min(z[i]);
+                    self.range[i].1 = self.range[i].1.max(z[i]);
+                }
+            }
+        }
+        Control::Continue
+    }
+}
+
 /// Integrate `x' = f`, `Φ' = J Φ` from `(x0, I)` over `[0, T]`.
 ///
 /// # Errors
@@ -74,8 +106,7 @@ pub fn flow_with_monodromy(
         out.as_mut_slice()[n..].copy_from_slice(dphi.as_slice());
         Ok(out)
     };
-    let mut peak = x0.abs();
-    let mut range: Vec<(f64, f64)> = x0.iter().map(|v| (*v, *v)).collect();
+    let mut extent = Extent::new(x0);
     let out = integrate(
         f,
         0.0,
@@ -83,27 +114,14 @@ pub fn flow_with_monodromy(
         period,
         &opts.monodromy_ode,
         |_, _| [],
-        |o| {
-            if let Observation::Step(d) = o {
-                for k in 1..=4 {
-                    let t = d.t0() + (d.t1() - d.t0()) * f64::from(k) / 4.0;
-                    let z = d.at(t);
-                    for i in 0..n {
-                        peak[i] = peak[i].max(z[i].abs());
-                        range[i].0 = range[i].0.min(z[i]);
-                        range[i].1 = range[i].1.max(z[i]);
-                    }
-                }
-            }
-            Control::Continue
-        },
+        |o| extent.observe(o),
     )
     .map_err(|error| OrbitError::Integration { p, error })?;
     Ok(Shot {
         x_t: out.x.rows(0, n).into_owned(),
         monodromy: DMatrix::from_column_slice(n, n, &out.x.as_slice()[n..]),
-        peak,
-        range,
+        peak: extent.peak,
+        range: extent.range,
     })
 }
 
@@ -116,9 +134,7 @@ fn plain_shot(
     period: f64,
     opts: &OrbitOptions,
 ) -> Result<Shot, OrbitError> {
-    let n = x0.len();
-    let mut peak = x0.abs();
-    let mut range: Vec<(f64, f64)> = x0.iter().map(|v| (*v, *v)).collect();
+    let mut extent = Extent::new(x0);
     let f = |t: f64, x: &DVector<f64>| flow.rhs(p, t, x);
     let out = integrate(
         f,
@@ -127,27 +143,14 @@ fn plain_shot(
         period,
         &opts.ode,
         |_, _| [],
-        |o| {
-            if let Observation::Step(d) = o {
-                for k in 1..=4 {
-                    let t = d.t0() + (d.t1() - d.t0()) * f64::from(k) / 4.0;
-                    let z = d.at(t);
-                    for i in 0..n {
-                        peak[i] = peak[i].max(z[i].abs());
-                        range[i].0 = range[i].0.min(z[i]);
-                        range[i].1 = range[i].1.max(z[i]);
-                    }
-                }
-            }
-            Control::Continue
-        },
+        |o| extent.observe(o),
     )
     .map_err(|error| OrbitError::Integration { p, error })?;
     Ok(Shot {
         x_t: out.x,
         monodromy: DMatrix::zeros(0, 0),
-        peak,
-        range,
+        peak: extent.peak,
+        range: extent.range,
     })
 }
 

@@ -110,7 +110,7 @@ pub fn compute() -> Vec<NonlinearRow> {
             "wheelset (Tu 2020) + saturation + flange",
             &w,
             &wl,
-            &wheelset_setup(&w, 60.0),
+            &wheelset_setup(&w, 55.0),
             vec![("y", index(&wn, "y"))],
             |m, v, t, x| m.rhs(v, t, x),
         ),
@@ -119,7 +119,7 @@ pub fn compute() -> Vec<NonlinearRow> {
             "bogie + saturation + flange",
             &b,
             &bl,
-            &bogie_setup(&b, 35.0),
+            &bogie_setup(&b, 30.0),
             vec![
                 ("lead_y", index(&bn, "lead_y")),
                 ("trail_y", index(&bn, "trail_y")),
