@@ -16,6 +16,9 @@ pub struct ModelDecl {
     pub vis: Visibility,
     /// The model's (and the generated struct's) name.
     pub name: Ident,
+    /// `fragment Name { .. }`: statements for models to include, not a model of its
+    /// own (nothing is derived or generated for it but its replay macro).
+    pub fragment: bool,
     /// The statements, in order.
     pub items: Vec<Item>,
 }

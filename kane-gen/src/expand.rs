@@ -16,6 +16,11 @@ pub fn expand(input: TokenStream) -> TokenStream {
             return Ok(call);
         }
         let replay = replay::replay_macro(&decl);
+        if decl.fragment {
+            // Its statements are lowered where a model includes it (they may use
+            // names the including model declares); alone it is only its replay.
+            return Ok(replay::fragment_items(&decl, replay));
+        }
         let lowered = lower::lower(decl)?;
         let mut out = emit::emit(lowered)?;
         out.extend(replay);

@@ -28,11 +28,12 @@
 //! [`WheelsetLiteral`] keeps the literal contact frames, for comparison.
 
 kane::model! {
-    /// The Tu (2020) wheelset on the rails, without its suspension: body, contact
-    /// geometry (the contact point where the knife-edge rail is tangent to the yawed
-    /// coned tread, see the module docs), constraints, creep forces and axle load.
-    /// [`Wheelset`] and the bogie include it.
-    pub model WheelsetOnRails {
+    /// The wheelset itself, on the track: its parameters and those of its contact, the
+    /// forward speed, the coordinates and speeds, the frames N, A, B, D (Table 1) with
+    /// the angular velocity (5), and the centre G with its velocity (10). A fragment:
+    /// [`WheelsetOnRails`] and [`WheelsetLiteral`] include it, each with its own
+    /// contact frames and points before [`WheelsetContact`].
+    pub fragment WheelsetBody {
         parameters {
             /// Half the lateral distance between the nominal contact points.
             a: "m",
@@ -75,16 +76,17 @@ kane::model! {
         ang_vel(D) = u1*B.x + u2*B.y + u3*B.z;
         point G = O + x*N.x + y*N.y + z*N.z;
         vel(G) = u4*N.x + u5*N.y + u6*N.z;
-        let sin_L = -tan(lambda)*tan(psi);
-        let sin_R = tan(lambda)*tan(psi);
-        frame CL = B.rotate_cs(y, sqrt(1 - pow(sin_L, 2)), sin_L);
-        frame CR = B.rotate_cs(y, sqrt(1 - pow(sin_R, 2)), sin_R);
-        frame l = CL.rotate(x, lambda);
-        frame r = CR.rotate(x, -lambda);
-        let r_L = r0 + y*tan(lambda);
-        let r_R = r0 - y*tan(lambda);
-        point P on D = G + a*B.y - r_L*CL.z;
-        point Q on D = G - a*B.y - r_R*CR.z;
+    }
+}
+
+kane::model! {
+    /// The wheel-rail contact at the contact points `P`, `Q` with contact frames `l`,
+    /// `r` (which the including model declares): the constraints (13), (15),
+    /// (22)-(23), the independent speeds u3, u5, the creepages (51)-(60), Kalker's
+    /// linear creep forces and spin moments with the creep saturation of the nonlinear
+    /// equations, the flange force, the axle load (71), the body, and the small
+    /// quantities. A fragment, for [`WheelsetOnRails`] and [`WheelsetLiteral`].
+    pub fragment WheelsetContact {
         constraint "(13) u4 = V": u4 == V;
         constraint "(15) spin' = V/r0": der(spin) == V/r0;
         constraint "(22) v_P . l3 = 0": dot(vel(P), l.z) == 0;
@@ -127,11 +129,10 @@ kane::model! {
 }
 
 kane::model! {
-    /// The Tu (2020) wheelset on tangent track: [`WheelsetOnRails`] plus the
-    /// suspension (68)-(70) to a frame moving at V, so its longitudinal spring and
-    /// damper act on `x - V t` and `u4 - V` and vanish at constant V.
-    pub model Wheelset {
-        include crate::wheelset::WheelsetOnRails;
+    /// The suspension (68)-(70) to a frame moving at V, so its longitudinal spring and
+    /// damper act on `x - V t` and `u4 - V` and vanish at constant V. A fragment, for
+    /// [`Wheelset`] and [`WheelsetLiteral`].
+    pub fragment WheelsetSuspension {
         parameters {
             /// Longitudinal suspension stiffness (each side).
             k_x: "N/m",
@@ -149,6 +150,37 @@ kane::model! {
         time t;
         force(G) = -(2*k_x*(x - V*t) + 2*c_x*(u4 - V))*N.x - (2*k_y*y + 2*c_y*u5)*N.y;
         torque(D) = -(k_psi*psi + c_psi*u3)*N.z;
+    }
+}
+
+kane::model! {
+    /// The Tu (2020) wheelset on the rails, without its suspension: body, contact
+    /// geometry (the contact point where the knife-edge rail is tangent to the yawed
+    /// coned tread, see the module docs), constraints, creep forces and axle load.
+    /// [`Wheelset`] and the bogie include it.
+    pub model WheelsetOnRails {
+        include crate::wheelset::WheelsetBody;
+        let sin_L = -tan(lambda)*tan(psi);
+        let sin_R = tan(lambda)*tan(psi);
+        frame CL = B.rotate_cs(y, sqrt(1 - pow(sin_L, 2)), sin_L);
+        frame CR = B.rotate_cs(y, sqrt(1 - pow(sin_R, 2)), sin_R);
+        frame l = CL.rotate(x, lambda);
+        frame r = CR.rotate(x, -lambda);
+        let r_L = r0 + y*tan(lambda);
+        let r_R = r0 - y*tan(lambda);
+        point P on D = G + a*B.y - r_L*CL.z;
+        point Q on D = G - a*B.y - r_R*CR.z;
+        include crate::wheelset::WheelsetContact;
+    }
+}
+
+kane::model! {
+    /// The Tu (2020) wheelset on tangent track: [`WheelsetOnRails`] plus the
+    /// suspension (68)-(70) to a frame moving at V, so its longitudinal spring and
+    /// damper act on `x - V t` and `u4 - V` and vanish at constant V.
+    pub model Wheelset {
+        include crate::wheelset::WheelsetOnRails;
+        include crate::wheelset::WheelsetSuspension;
         emit { second_order, state_matrix, nonlinear, jacobian }
     }
 }
@@ -156,80 +188,18 @@ kane::model! {
 kane::model! {
     /// The Tu (2020) wheelset with the contact frames fixed in B at the cone angles
     /// (Table 2 taken literally): the linearised roll rate keeps the `-V lambda psi / a`
-    /// term of eq. (26), so roll stays a (nonholonomic) state.
+    /// term of eq. (26), so roll stays a (nonholonomic) state. The same body, contact
+    /// and suspension as [`Wheelset`]; only the contact frames and points differ.
     pub model WheelsetLiteral {
-        parameters {
-            /// Half the lateral distance between the nominal contact points.
-            a: "m",
-            /// Nominal rolling radius.
-            r0: "m",
-            /// Conicity.
-            lambda: "rad",
-            /// Wheelset mass.
-            m: "kg",
-            /// Roll and yaw moment of inertia.
-            I1: "kg m^2",
-            /// Spin moment of inertia.
-            I2: "kg m^2",
-            /// Lateral creep coefficient.
-            f11: "N",
-            /// Lateral/spin creep coefficient.
-            f12: "N m",
-            /// Spin creep coefficient.
-            f22: "N m^2",
-            /// Longitudinal creep coefficient.
-            f33: "N",
-            /// Longitudinal suspension stiffness (each side).
-            k_x: "N/m",
-            /// Longitudinal suspension damping (each side).
-            c_x: "N s/m",
-            /// Lateral suspension stiffness (each side).
-            k_y: "N/m",
-            /// Lateral suspension damping (each side).
-            c_y: "N s/m",
-            /// Yaw suspension stiffness.
-            k_psi: "N m/rad",
-            /// Yaw suspension damping.
-            c_psi: "N m s/rad",
-            /// Axle load.
-            W_A: "N",
-        }
-        /// Forward speed on the track.
-        speed V: "m/s";
-        time t;
-        coordinates { x, y, z, psi, phi, spin }
-        speeds { u1, u2, u3, u4, u5, u6 }
-        frame A = N.rotate(z, psi);
-        frame B = A.rotate(x, phi);
-        frame D = B.rotate(y, spin);
-        ang_vel(D) = u1*B.x + u2*B.y + u3*B.z;
-        point G = O + x*N.x + y*N.y + z*N.z;
-        vel(G) = u4*N.x + u5*N.y + u6*N.z;
+        include crate::wheelset::WheelsetBody;
         frame l = B.rotate(x, lambda);
         frame r = B.rotate(x, -lambda);
         let r_L = r0 + y*tan(lambda);
         let r_R = r0 - y*tan(lambda);
         point P on D = G + a*B.y - r_L*B.z;
         point Q on D = G - a*B.y - r_R*B.z;
-        constraint "(13) u4 = V": u4 == V;
-        constraint "(15) spin' = V/r0": der(spin) == V/r0;
-        constraint "(22) v_P . l3 = 0": dot(vel(P), l.z) == 0;
-        constraint "(23) v_Q . r3 = 0": dot(vel(Q), r.z) == 0;
-        independent { u3, u5 }
-        let xi_1L = dot(vel(P), l.x)/V;
-        let xi_2L = dot(vel(P), l.y)/V;
-        let xi_spL = dot(ang_vel(D), l.z)/V;
-        let xi_1R = dot(vel(Q), r.x)/V;
-        let xi_2R = dot(vel(Q), r.y)/V;
-        let xi_spR = dot(ang_vel(D), r.z)/V;
-        force(P) = -f33*xi_1L*l.x - (f11*xi_2L + f12*xi_spL)*l.y;
-        torque(D) = (f12*xi_2L - f22*xi_spL)*l.z;
-        force(Q) = -f33*xi_1R*r.x - (f11*xi_2R + f12*xi_spR)*r.y;
-        torque(D) = (f12*xi_2R - f22*xi_spR)*r.z;
-        force(G) = -(2*k_x*(x - V*t) + 2*c_x*(u4 - V))*N.x - (2*k_y*y + 2*c_y*u5)*N.y - W_A*N.z;
-        torque(D) = -(k_psi*psi + c_psi*u3)*N.z;
-        body wheelset { frame: D, center: G, mass: m, inertia: principal(B, I1, I2, I1) }
-        small { states: 1 [psi, phi, y, u3, u5], lambda: 1 [lambda] }
+        include crate::wheelset::WheelsetContact;
+        include crate::wheelset::WheelsetSuspension;
     }
 }
 
@@ -292,4 +262,4 @@ impl WheelsetOnRails {
         }
     }
 }
-paper_parameters!(WheelsetLiteral);
+paper_parameters!(WheelsetLiteral, mu: 0.3, k_f: 1.46e7, delta_f: 9.1e-3);

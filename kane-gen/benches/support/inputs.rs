@@ -75,7 +75,9 @@ pub fn blocks() -> Vec<Block> {
                 .clone()
                 .into_iter()
                 .find_map(|t| match t {
-                    TokenTree::Ident(i) if i != "pub" && i != "model" => Some(i.to_string()),
+                    TokenTree::Ident(i) if i != "pub" && i != "model" && i != "fragment" => {
+                        Some(i.to_string())
+                    }
                     _ => None,
                 })
                 .unwrap_or_default();

@@ -104,8 +104,8 @@ pub fn replay_macro(decl: &ast::ModelDecl) -> TokenStream {
     }
 }
 
-/// The span of the model's name (the identifier after `model`), for errors that
-/// cannot be placed better; the call site when there is none.
+/// The span of the model's name (the identifier after `model` or `fragment`), for
+/// errors that cannot be placed better; the call site when there is none.
 pub fn model_name_span(input: &TokenStream) -> proc_macro2::Span {
     let mut after_model = false;
     for t in input.clone() {
@@ -113,8 +113,28 @@ pub fn model_name_span(input: &TokenStream) -> proc_macro2::Span {
             if after_model {
                 return i.span();
             }
-            after_model = i == "model";
+            after_model = i == "model" || i == "fragment";
         }
     }
     proc_macro2::Span::call_site()
+}
+
+/// What a `fragment` expands to: its replay macro, and a documented marker constant
+/// (so the docs say what the fragment holds and that models include it).
+pub fn fragment_items(decl: &ast::ModelDecl, replay: TokenStream) -> TokenStream {
+    let docs = decl.docs.iter().map(|d| quote!(#[doc = #d]));
+    let vis = &decl.vis;
+    let marker = format_ident!("{}_FRAGMENT", decl.name.to_string().to_uppercase());
+    let what = format!(
+        " `{}` is a fragment of a model: statements that models take with `include`.",
+        decl.name
+    );
+    quote! {
+        #(#docs)*
+        #[doc = ""]
+        #[doc = #what]
+        #[allow(dead_code)]
+        #vis const #marker: () = ();
+        #replay
+    }
 }

@@ -52,10 +52,17 @@ impl Parse for ModelDecl {
         let attrs = input.call(Attribute::parse_outer)?;
         let docs = docs(&attrs)?;
         let vis: Visibility = input.parse()?;
-        if !input.peek(kw::model) {
-            return Err(input.error("expected `model Name { ... }` (optionally `pub model`)"));
+        let fragment = input.peek(kw::fragment);
+        if fragment {
+            input.parse::<kw::fragment>()?;
+        } else if input.peek(kw::model) {
+            input.parse::<kw::model>()?;
+        } else {
+            return Err(input.error(
+                "expected `model Name { ... }` (optionally `pub model`), or `fragment Name { \
+                 ... }` for statements that models include",
+            ));
         }
-        input.parse::<kw::model>()?;
         let name: Ident = input.parse()?;
         let body;
         braced!(body in input);
@@ -73,6 +80,7 @@ impl Parse for ModelDecl {
             docs,
             vis,
             name,
+            fragment,
             items,
         })
     }

@@ -18,6 +18,7 @@ pub const MAX_TOTAL_ORDER: u32 = 6;
 
 pub(crate) mod kw {
     syn::custom_keyword!(model);
+    syn::custom_keyword!(fragment);
     syn::custom_keyword!(parameters);
     syn::custom_keyword!(speed);
     syn::custom_keyword!(time);
