@@ -7,14 +7,18 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+#[cfg(feature = "cli")]
+pub mod cli;
 mod equation;
 mod linear_model;
+mod model_info;
 mod parameter;
 
 pub use equation::{Equation, EquationKind, Intermediate, MissingEquation};
 pub use kane_core as core;
 pub use kane_derive::model;
 pub use linear_model::LinearModel;
+pub use model_info::ModelInfo;
 /// The fixed-size nalgebra types the generated functions take and return.
 pub use nalgebra::{SMatrix, SVector};
 pub use parameter::Parameter;

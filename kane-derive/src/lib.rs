@@ -85,6 +85,18 @@
 //!   parameter must have this model's name and unit; this model may declare `time t;`
 //!   or `speed V;` again after an include that did.
 //!
+//! **Fragments.** `pub fragment Name { statements }` declares statements for models to
+//! include, not a model of its own: nothing is derived or generated for it (only its
+//! replay macro and a documented marker constant `NAME_FRAGMENT`), and its statements
+//! are lowered where a model includes it, so they may use names the including model
+//! declared before the `include` (a contact fragment's forces at the including model's
+//! contact points). A family of models is then a few lines each: `WheelsetOnRails` and
+//! `WheelsetLiteral` are the fragment `WheelsetBody`, their own contact frames and
+//! points, and the fragment `WheelsetContact` (`models/src/wheelset.rs`). An error in a
+//! fragment's statement (a name the including model has not declared yet, say) points
+//! at that statement, with a note at the `include` that brought it
+//! (`tests/ui/fragment_name_undeclared.rs`).
+//!
 //! How it works across crates: a proc macro cannot read another invocation's tokens, so
 //! every model also defines `__kane_model_Name!`, which replays its declaration (an
 //! exported `macro_rules!` under a unique name, re-exported in the model's module). A

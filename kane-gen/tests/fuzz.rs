@@ -74,8 +74,17 @@ fn stream(toks: &[Tok]) -> TokenStream {
 
 /// Every list of tokens in the tree (the top level and each group's contents), as
 /// paths of indices.
+/// Lists nested deeper than this are not collected: the expansion refuses nesting
+/// beyond 64 before it reads a token, and collecting every path of a 10 000-deep
+/// nesting (made by an earlier mutation) would cost the harness memory quadratic in
+/// the depth.
+const MAX_LIST_DEPTH: usize = 80;
+
 fn lists(toks: &[Tok], path: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
     out.push(path.clone());
+    if path.len() >= MAX_LIST_DEPTH {
+        return;
+    }
     for (i, t) in toks.iter().enumerate() {
         if let Tok::Group(_, inner) = t {
             path.push(i);

@@ -121,11 +121,29 @@ pub fn hunting<M: Flow + LinearModel + Clone>(
     })
 }
 
+/// The speeds of the branch's stable orbits, as text.
+fn stable_span(h: &Hunting) -> String {
+    let v: Vec<f64> = h
+        .branch
+        .points
+        .iter()
+        .filter(|p| p.orbit.stable)
+        .map(|p| p.orbit.p)
+        .collect();
+    match (
+        v.iter().copied().reduce(f64::min),
+        v.iter().copied().reduce(f64::max),
+    ) {
+        (Some(a), Some(b)) => format!("{a:.3}-{b:.3} m/s"),
+        _ => "no speed: no orbit of it is stable".into(),
+    }
+}
+
 /// The stable orbit of the branch at `speed`: the two stable orbits that bracket it
 /// interpolated, then solved by shooting at exactly that speed.
 ///
 /// # Errors
-/// [`OrbitError::NoHopf`] when the stable part of the branch does not reach the
+/// [`OrbitError::BadSpec`] when the stable part of the branch does not reach the
 /// speed; a shooting failure.
 pub fn cycle_at<M: Flow + Clone>(
     model: &M,
@@ -141,9 +159,11 @@ pub fn cycle_at<M: Flow + Clone>(
             && (w[0].orbit.p - speed) * (w[1].orbit.p - speed) <= 0.0
     });
     let Some(w) = pair else {
-        return Err(OrbitError::NoHopf {
-            lo: speed,
-            hi: speed,
+        return Err(OrbitError::BadSpec {
+            what: format!(
+                "the stable part of the branch does not reach {speed} m/s (it spans {})",
+                stable_span(h)
+            ),
         });
     };
     let (a, b) = (&w[0].orbit, &w[1].orbit);

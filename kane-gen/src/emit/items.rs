@@ -172,6 +172,18 @@ pub fn model(p: Parts<'_>) -> TokenStream {
         }
         _ => quote!(),
     };
+    let name_text = name.to_string();
+    let info_impl = quote! {
+        impl ::kane::ModelInfo for #name {
+            const NAME: &'static str = #name_text;
+            fn parameters() -> &'static [::kane::Parameter<Self>] {
+                &Self::PARAMETERS
+            }
+            fn equations() -> &'static [::kane::Equation] {
+                &Self::EQUATIONS
+            }
+        }
+    };
     quote! {
         #(#model_docs)*
         #[doc = ""]
@@ -210,5 +222,6 @@ pub fn model(p: Parts<'_>) -> TokenStream {
 
         #state_impl
         #flow_impl
+        #info_impl
     }
 }

@@ -1,0 +1,146 @@
+//! The generic command line (`kane::cli`) on the wagon: each command's output against
+//! the library calls it stands for, parameter files and `--set`, and the refusals
+//! (unknown names, bad values, malformed files) with exit code 2.
+
+use kane::LinearModel;
+use models::Wagon;
+use serde_json::Value;
+
+fn run(args: &[&str]) -> (u8, String, String) {
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let mut all = vec!["wagon"];
+    all.extend_from_slice(args);
+    let code = kane::cli::run_with(Wagon::freight(), all, &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    )
+}
+
+/// JSON numbers parse back to within an ulp or two (serde_json's fast float parser).
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-14 * b.abs().max(1e-300)
+}
+
+fn json(args: &[&str]) -> Value {
+    let (code, out, err) = run(args);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).expect("JSON")
+}
+
+#[test]
+fn critical_speed_and_windows_are_the_librarys() {
+    let j = json(&["--json", "critical-speed", "--lo", "1", "--hi", "60"]);
+    let s = Wagon::freight().stability(1.0, 60.0).unwrap();
+    assert_eq!(j["changes"].as_array().unwrap().len(), s.changes.len());
+    let c = s.critical_speed().unwrap().speed;
+    assert!(close(j["critical_speed"].as_f64().unwrap(), c));
+    assert!((c - 3.5837).abs() < 1e-3, "{c}");
+    assert_eq!(j["certified"], true);
+    // --set changes the model the command sees.
+    let j = json(&["--set", "l=3.0", "--json", "critical-speed", "--hi", "60"]);
+    let w = Wagon {
+        l: 3.0,
+        ..Wagon::freight()
+    };
+    let want = w.critical_speed(1.0, 60.0).unwrap().speed;
+    assert!(close(j["critical_speed"].as_f64().unwrap(), want));
+    let (code, text, _) = run(&["critical-speed", "--hi", "60"]);
+    assert_eq!(code, 0);
+    assert!(text.contains("critical speed: 3.58"), "{text}");
+}
+
+#[test]
+fn matrices_modes_equations_and_parameters() {
+    let j = json(&["--json", "matrices", "--speed", "20"]);
+    let a = Wagon::freight().state_matrix_dyn(20.0).unwrap();
+    let rows = j["state_matrix"].as_array().unwrap();
+    assert_eq!(rows.len(), a.nrows());
+    for (i, r) in rows.iter().enumerate() {
+        for (k, v) in r.as_array().unwrap().iter().enumerate() {
+            assert!(close(v.as_f64().unwrap(), a[(i, k)]));
+        }
+    }
+    let j = json(&["--json", "modes", "--speed", "20"]);
+    assert_eq!(j["modes"].as_array().unwrap().len(), a.nrows());
+    let j = json(&["--json", "equations"]);
+    assert_eq!(j.as_array().unwrap().len(), Wagon::EQUATIONS.len());
+    let j = json(&["--json", "parameters"]);
+    assert_eq!(j.as_array().unwrap().len(), Wagon::PARAMETERS.len());
+    assert!(
+        j.as_array()
+            .unwrap()
+            .iter()
+            .any(|p| p["name"] == "m_f" && p["value"] == 20000.0)
+    );
+}
+
+#[test]
+fn a_sweep_is_the_critical_speed_at_each_value() {
+    let j = json(&["--json", "sweep", "k_y=2e4:4e4:3", "--hi", "60"]);
+    let pts = j["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 3);
+    for (p, k) in pts.iter().zip([2e4, 3e4, 4e4]) {
+        let w = Wagon {
+            k_y: k,
+            ..Wagon::freight()
+        };
+        let want = w.critical_speed(1.0, 60.0).unwrap().speed;
+        assert!(close(p["critical_speed"].as_f64().unwrap(), want));
+    }
+}
+
+#[test]
+fn parameter_files_and_refusals() {
+    let dir = std::env::temp_dir().join(format!("kane-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("good.json");
+    std::fs::write(&good, r#"{"l": 3.0, "m_f": 18000}"#).unwrap();
+    let j = json(&["--params", good.to_str().unwrap(), "--json", "parameters"]);
+    let get = |n: &str| {
+        j.as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == n)
+            .unwrap()["value"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!((get("l"), get("m_f")), (3.0, 18000.0));
+    let unknown = dir.join("unknown.json");
+    std::fs::write(&unknown, r#"{"mass": 1}"#).unwrap();
+    let (code, out, err) = run(&["--params", unknown.to_str().unwrap(), "parameters"]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    assert!(
+        err.contains("unknown parameter `mass`") && err.contains("m_f"),
+        "{err}"
+    );
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, "{\"l\": 3.0,\n \"m_f\" 1}").unwrap();
+    let (code, _, err) = run(&["--params", bad.to_str().unwrap(), "parameters"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("line 2"), "{err}");
+    let nan = dir.join("nan.json");
+    std::fs::write(&nan, r#"{"l": "three"}"#).unwrap();
+    let (code, _, err) = run(&["--params", nan.to_str().unwrap(), "parameters"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not a finite number"), "{err}");
+    for args in [
+        &["--set", "l", "parameters"][..],
+        &["--set", "l=inf", "parameters"],
+        &["--set", "nope=1", "parameters"],
+        &["sweep", "k_y=1:2:1"],
+        &["sweep", "k_y=a:b"],
+        &["frobnicate"],
+    ] {
+        let (code, out, _) = run(args);
+        assert_eq!(code, 2, "{args:?}");
+        assert!(out.is_empty(), "{args:?}: {out}");
+    }
+    // A speed the model cannot take is an analysis error, exit 1.
+    let (code, _, err) = run(&["matrices", "--speed", "0"]);
+    assert_eq!(code, 1, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
