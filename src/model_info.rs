@@ -1,5 +1,5 @@
 //! What every generated model says about itself, for tools that work on any model
-//! (the command line of [`crate::cli`], parameter files, reports).
+//! (the command line of `kane::cli`, parameter files, reports).
 
 use crate::{Equation, Parameter};
 
