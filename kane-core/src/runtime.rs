@@ -8,6 +8,21 @@ use crate::{Error, Result};
 /// this is singular for the nonlinear right-hand side.
 pub const RCOND_MIN: f64 = 1e-13;
 
+/// Error unless every entry of the state `x` is finite, naming the first that is not
+/// by `names` (one pass with no branch per entry when all are finite).
+pub fn check_state(names: &[&str], x: &[f64]) -> Result<()> {
+    if x.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        return Ok(());
+    }
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(Error::NotFiniteInput {
+            name: names.get(i).copied().unwrap_or("x").to_string(),
+            value: x[i],
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Error unless every `(name, value)` is finite.
 pub fn check_inputs(inputs: &[(&str, f64)]) -> Result<()> {
     for &(name, value) in inputs {

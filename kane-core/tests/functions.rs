@@ -315,3 +315,26 @@ fn a_users_function_differentiates_linearises_and_emits_by_its_path() {
     ));
     let _ = RustForm::Method("sin".into());
 }
+
+/// The fast `hypot` against the C library's, over magnitudes from 1e-300 to 1e300
+/// (no overflow or underflow in the squares), and its special values.
+#[test]
+fn hypot_is_accurate_and_safe() {
+    use kane_core::func::real::hypot;
+    let mut worst = 0.0_f64;
+    let mut v = 1e-300_f64;
+    while v < 1e300 {
+        for r in [0.0, 1e-20, 0.3, 0.7, 1.0, 3.0, 1e8] {
+            let (x, y) = (v, -v * r);
+            let want = x.hypot(y);
+            let got = hypot(x, y);
+            worst = worst.max((got - want).abs() / want);
+        }
+        v *= 7.3;
+    }
+    assert!(worst < 4.0 * f64::EPSILON, "{worst:e}");
+    assert_eq!(hypot(0.0, 0.0), 0.0);
+    assert_eq!(hypot(f64::INFINITY, f64::NAN), f64::INFINITY);
+    assert!(hypot(f64::NAN, 1.0).is_nan());
+    assert_eq!(hypot(-3.0, 4.0), 5.0);
+}

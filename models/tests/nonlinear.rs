@@ -5,9 +5,8 @@
 //! periodic orbits against long simulations, and the nonlinear critical speed by
 //! continuation against the stepwise simulation.
 //!
-//! The bogie's continuation and stepwise simulation take about a minute in the test
-//! profile, so they are `#[ignore]`d; run them with
-//! `cargo test --release -p models --test nonlinear -- --ignored --nocapture`.
+//! The bogie's continuation and stepwise simulation take about 25 s in the test
+//! profile (the branch passes a corner where its orbits graze the flange).
 
 use kane::SVector;
 use kane::core::analysis::ode::{Control, Observation, OdeOptions, integrate};
@@ -237,7 +236,6 @@ fn small_disturbances_grow_at_the_eigenvalue_rate_wheelset() {
 }
 
 #[test]
-#[ignore = "the bogie's simulations; run with --ignored in release"]
 fn small_disturbances_grow_at_the_eigenvalue_rate_bogie() {
     let b = Bogie::paper();
     let n = Bogie::NONLINEAR_STATE_NAMES.len();
@@ -419,7 +417,6 @@ fn without_saturation_and_flange_there_is_no_limit_cycle() {
 }
 
 #[test]
-#[ignore = "the bogie's continuation and simulation; run with --ignored in release"]
 fn bogie_hunting_by_continuation_and_by_simulation() {
     let b = Bogie::paper();
     let h = hunting(&b, &bogie_setup(&b, 30.0), &branch_options()).unwrap();

@@ -439,7 +439,7 @@ pub(crate) static ATAN2: Builtin = Builtin {
 pub(crate) static HYPOT: Builtin = Builtin {
     name: "hypot",
     arity: 2,
-    eval: |a| a[0].hypot(a[1]),
+    eval: |a| real::hypot(a[0], a[1]),
     canon: |cx, a| {
         let (mut x, mut y) = (a[0], a[1]);
         if cx.is_negative_form(x) {
@@ -474,7 +474,7 @@ pub(crate) static HYPOT: Builtin = Builtin {
     series: Series::Taylor,
     text: None,
     latex: None,
-    rust: Rs::Method("hypot"),
+    rust: Rs::Real("hypot"),
 };
 
 /// The canonical form of `min` / `max`: numbers fold, equal arguments collapse,

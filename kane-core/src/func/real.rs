@@ -91,3 +91,18 @@ pub fn max(a: f64, b: f64) -> f64 {
 pub fn nonlinear_only(x: f64) -> f64 {
     x
 }
+
+/// `sqrt(x^2 + y^2)` without overflow or underflow in the squares: the larger
+/// magnitude times `sqrt(1 + r^2)`, `r` the ratio of the smaller to it (within about
+/// two ulps; several times faster than the C library's `hypot`, which the generated
+/// right-hand sides of contact laws call at every evaluation). Infinities and NaN as
+/// `f64::hypot`: infinite if either is infinite, else NaN if either is NaN.
+pub fn hypot(x: f64, y: f64) -> f64 {
+    let (a, b) = (x.abs(), y.abs());
+    let (big, small) = if a >= b { (a, b) } else { (b, a) };
+    if big == 0.0 || !big.is_finite() || small.is_nan() {
+        return x.hypot(y);
+    }
+    let r = small / big;
+    big * (1.0 + r * r).sqrt()
+}

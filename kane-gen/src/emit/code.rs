@@ -177,8 +177,6 @@ pub fn nonlinear_checks(inputs: &TokenStream, uses_time: bool) -> TokenStream {
         let __inputs: &[(&str, f64)] = #inputs;
         ::kane::core::runtime::check_inputs(__inputs)?;
         ::kane::core::runtime::check_inputs(&[("t", t)])?;
-        for (name, v) in Self::NONLINEAR_STATE_NAMES.iter().zip(x.iter()) {
-            ::kane::core::runtime::check_inputs(&[(name, *v)])?;
-        }
+        ::kane::core::runtime::check_state(&Self::NONLINEAR_STATE_NAMES, x.as_slice())?;
     }
 }

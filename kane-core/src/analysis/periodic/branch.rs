@@ -291,8 +291,11 @@ pub fn continue_from_hopf(
                     d.clone() / d.norm().max(1e-300)
                 });
                 // A turn of more than about 35 degrees in one step: the corrector
-                // may have jumped to another part of the branch; halve and retry.
-                if nt.dot(&t) < 0.8 {
+                // may have jumped to another part of the branch; halve and retry. A
+                // turn that persists down to small steps is a corner of the branch
+                // (an orbit grazing the kink of a piecewise force, such as flange
+                // contact), which is accepted.
+                if nt.dot(&t) < 0.8 && ds > 16.0 * opts.min_step {
                     ds *= 0.5;
                     if ds < opts.min_step {
                         end = BranchEnd::Failed(OrbitError::NotConverged {
