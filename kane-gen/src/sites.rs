@@ -40,6 +40,12 @@ pub struct Sites {
     pub speed: Option<String>,
     /// Where each `extern fn` (and each derivative function it names) was declared.
     pub functions: BTreeMap<String, Span>,
+    /// Each `force(..)` / `torque(..)` statement with the engine expressions of its
+    /// components, to place an error about a term of a load (a kink at the operating
+    /// point) on the statement that holds it.
+    /// The tokens are the load's value as written (this model's), or none for an
+    /// included load (then the model's name is the place).
+    pub loads: Vec<(Option<proc_macro2::TokenStream>, Vec<kane_core::Id>)>,
 }
 
 /// The stages of the derivation, for messages.
@@ -67,6 +73,7 @@ impl Sites {
             names: BTreeMap::new(),
             speed: None,
             functions: BTreeMap::new(),
+            loads: Vec::new(),
         }
     }
 
@@ -86,6 +93,35 @@ impl Sites {
             .iter()
             .find(|c| c.label == label)
             .map_or(self.model, |c| c.span)
+    }
+
+    /// An error placed on the load statement whose expressions contain a call printed
+    /// as `expr` (the first found, walking each statement's expression graph once):
+    /// on its value as written, or on the model's name for an included load.
+    pub fn at_load_containing(
+        &self,
+        cx: &kane_core::Context,
+        expr: &str,
+        msg: &str,
+    ) -> Option<syn::Error> {
+        for (tokens, ids) in &self.loads {
+            let mut seen = std::collections::BTreeSet::new();
+            let mut stack: Vec<kane_core::Id> = ids.clone();
+            while let Some(id) = stack.pop() {
+                if !seen.insert(id) {
+                    continue;
+                }
+                let node = cx.node(id);
+                if matches!(node, kane_core::Node::Call(..)) && cx.to_text_short(id) == expr {
+                    return Some(match tokens {
+                        Some(t) => syn::Error::new_spanned(t, msg),
+                        None => syn::Error::new(self.model, msg),
+                    });
+                }
+                stack.extend(node.children());
+            }
+        }
+        None
     }
 
     /// An error of the derivation stage, spanned on the statement it is about.

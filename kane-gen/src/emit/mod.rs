@@ -35,9 +35,16 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     let mut d = model
         .derive(cx)
         .map_err(|e| sites.error(Stage::Derive, "cannot derive the model", e))?;
-    let mut lin = d
-        .linearize_checked(cx)
-        .map_err(|e| sites.error(Stage::Linearise, "cannot linearise the model", e))?;
+    let mut lin = d.linearize_checked(cx).map_err(|e| {
+        // A kink is about one term: put it on the load that holds it.
+        let expr = match &e {
+            kane_core::Error::Kink { expr, .. } => Some(expr.clone()),
+            _ => None,
+        };
+        let err = sites.error(Stage::Linearise, "cannot linearise the model", e);
+        expr.and_then(|x| sites.at_load_containing(cx, &x, &err.to_string()))
+            .unwrap_or(err)
+    })?;
     let mut forms = lin
         .forms(cx)
         .map_err(|e| sites.error(Stage::Forms, "cannot form the linear equations", e))?;

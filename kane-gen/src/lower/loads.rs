@@ -74,6 +74,7 @@ impl Lowered {
                 }
                 let point = self.scope.point(&as_expr(&p))?;
                 let f = self.scope.vector_as(expr, "a force")?;
+                self.record_load(expr, &f);
                 self.scope.model.force(point, f).map_err(at)
             }
             Target::Torque(f) => {
@@ -86,9 +87,18 @@ impl Lowered {
                 }
                 let frame = self.scope.frame(&as_expr(&f))?;
                 let t = self.scope.vector_as(expr, "a torque")?;
+                self.record_load(expr, &t);
                 self.scope.model.torque(frame, t).map_err(at)
             }
         }
+    }
+
+    /// Where a load was written, with its components (an included load at the model's
+    /// name: its tokens are another model's).
+    fn record_load(&mut self, expr: &Expr, v: &kane_core::mechanics::Vector) {
+        let tokens = (self.including == 0).then(|| quote::ToTokens::to_token_stream(expr));
+        let ids = v.parts().flat_map(|(_, c)| c).collect();
+        self.sites.loads.push((tokens, ids));
     }
 
     pub(super) fn body(&mut self, name: &Ident, fields: &[(Ident, Expr)]) -> Lowering<()> {
