@@ -11,6 +11,7 @@
 //!   critical-speed [--lo] [--hi]    every stability change in the range, the
 //!                                   windows, the critical speed (certified)
 //!   sweep NAME=LO:HI[:N] [--lo] [--hi]  the critical speed against a parameter
+//!   root-locus [--lo] [--hi] [--points N]  every eigenvalue at N speeds (CSV or JSON)
 //! ```
 //!
 //! A parameter file is a JSON object of numbers by parameter name; an unknown name, a
@@ -75,6 +76,18 @@ enum Command {
         /// Upper end of the range.
         #[arg(long, default_value_t = 300.0)]
         hi: f64,
+    },
+    /// Every eigenvalue at `points` speeds from `lo` to `hi`.
+    RootLocus {
+        /// Lowest speed.
+        #[arg(long, default_value_t = 1.0)]
+        lo: f64,
+        /// Highest speed.
+        #[arg(long, default_value_t = 300.0)]
+        hi: f64,
+        /// Number of speeds.
+        #[arg(long, default_value_t = 100)]
+        points: usize,
     },
     /// The critical speed against one parameter, `NAME=LO:HI[:N]` (N = 11 by default).
     Sweep {
@@ -334,6 +347,36 @@ fn command<M: LinearModel + ModelInfo + Clone>(m: &M, cli: &Cli) -> Result<Strin
                             .into()
                     }
                 };
+            }
+        }
+        Command::RootLocus { lo, hi, points } => {
+            let n = *points;
+            let usable =
+                (2..=MAX_SWEEP_POINTS).contains(&n) && lo.is_finite() && hi.is_finite() && lo < hi;
+            if !usable {
+                return Err(Failure::Refused(format!(
+                    "a root locus needs lo < hi, both finite, and 2 to {MAX_SWEEP_POINTS} points"
+                )));
+            }
+            let mut rows = Vec::with_capacity(n);
+            for k in 0..n {
+                let v = lo + (hi - lo) * k as f64 / (n - 1) as f64;
+                let modes = m.modes(v).map_err(analysis)?;
+                rows.push((v, modes));
+            }
+            if json {
+                let v: Vec<Value> = rows
+                    .iter()
+                    .map(|(v, ms)| json!({"speed": v, "eigenvalues": ms.iter().map(|md| [md.eigenvalue.re, md.eigenvalue.im]).collect::<Vec<_>>()}))
+                    .collect();
+                s = pretty(&Value::Array(v));
+            } else {
+                s += "speed,re,im\n";
+                for (v, ms) in &rows {
+                    for md in ms {
+                        s += &format!("{v},{},{}\n", md.eigenvalue.re, md.eigenvalue.im);
+                    }
+                }
             }
         }
         Command::Sweep { spec, lo, hi } => {

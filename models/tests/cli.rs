@@ -144,3 +144,32 @@ fn parameter_files_and_refusals() {
     assert_eq!(code, 1, "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_root_locus_is_every_eigenvalue_at_each_speed() {
+    let j = json(&[
+        "--json",
+        "root-locus",
+        "--lo",
+        "5",
+        "--hi",
+        "25",
+        "--points",
+        "5",
+    ]);
+    let rows = j.as_array().unwrap();
+    assert_eq!(rows.len(), 5);
+    let w = Wagon::freight();
+    for (r, v) in rows.iter().zip([5.0, 10.0, 15.0, 20.0, 25.0]) {
+        assert!(close(r["speed"].as_f64().unwrap(), v));
+        let modes = w.modes(v).unwrap();
+        let ev = r["eigenvalues"].as_array().unwrap();
+        assert_eq!(ev.len(), modes.len());
+        for (e, m) in ev.iter().zip(&modes) {
+            assert!(close(e[0].as_f64().unwrap(), m.eigenvalue.re));
+            assert!(close(e[1].as_f64().unwrap(), m.eigenvalue.im));
+        }
+    }
+    let (code, _, _) = run(&["root-locus", "--points", "1"]);
+    assert_eq!(code, 2);
+}
