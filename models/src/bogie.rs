@@ -115,21 +115,7 @@ impl Bogie {
     /// the frame and the secondary suspension of the bogie issue.
     pub fn paper() -> Self {
         let w = crate::Wheelset::paper();
-        Bogie {
-            a: w.a,
-            r0: w.r0,
-            lambda: w.lambda,
-            m: w.m,
-            I1: w.I1,
-            I2: w.I2,
-            f11: w.f11,
-            f12: w.f12,
-            f22: w.f22,
-            f33: w.f33,
-            W_A: w.W_A,
-            mu: w.mu,
-            k_f: w.k_f,
-            delta_f: w.delta_f,
+        crate::with_wheelset!(Bogie, w, {
             k_y: w.k_y,
             c_y: w.c_y,
             k_psi: w.k_psi,
@@ -141,6 +127,6 @@ impl Bogie {
             c_sy: 6.4e4,
             k_spsi: 3.2e5,
             c_spsi: 0.0,
-        }
+        })
     }
 }

@@ -183,21 +183,7 @@ impl Vehicle {
     /// and the illustrative car-body, frame-roll and vertical-suspension values.
     pub fn paper() -> Self {
         let b = crate::Bogie::paper();
-        Vehicle {
-            a: b.a,
-            r0: b.r0,
-            lambda: b.lambda,
-            m: b.m,
-            I1: b.I1,
-            I2: b.I2,
-            f11: b.f11,
-            f12: b.f12,
-            f22: b.f22,
-            f33: b.f33,
-            W_A: b.W_A,
-            mu: b.mu,
-            k_f: b.k_f,
-            delta_f: b.delta_f,
+        crate::with_wheelset!(Vehicle, b, {
             k_y: b.k_y,
             c_y: b.c_y,
             k_psi: b.k_psi,
@@ -222,6 +208,6 @@ impl Vehicle {
             k_sz: 4.0e5,
             c_sz: 2.0e4,
             d_s: 1.0,
-        }
+        })
     }
 }

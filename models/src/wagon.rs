@@ -24,21 +24,7 @@ impl Wagon {
     /// speed of about 32.9 m/s.
     pub fn freight() -> Self {
         let w = crate::Wheelset::paper();
-        Wagon {
-            a: w.a,
-            r0: w.r0,
-            lambda: w.lambda,
-            m: w.m,
-            I1: w.I1,
-            I2: w.I2,
-            f11: w.f11,
-            f12: w.f12,
-            f22: w.f22,
-            f33: w.f33,
-            W_A: w.W_A,
-            mu: w.mu,
-            k_f: w.k_f,
-            delta_f: w.delta_f,
+        crate::with_wheelset!(Wagon, w, {
             k_y: 3.0e4,
             c_y: 5.0e3,
             k_psi: 1.5e5,
@@ -46,6 +32,6 @@ impl Wagon {
             m_f: 20000.0,
             I_f: 4.8e5,
             l: 2.7,
-        }
+        })
     }
 }

@@ -240,26 +240,38 @@ macro_rules! paper_parameters {
 }
 paper_parameters!(Wheelset, mu: 0.3, k_f: 1.46e7, delta_f: 9.1e-3);
 
+/// A parameter struct that holds the wheelset's parameters (those of
+/// [`WheelsetBody`]): every one of them copied from `$from` (any value with those
+/// fields, a [`Wheelset`] or a [`Bogie`](crate::Bogie)), the others given:
+/// `with_wheelset!(Wagon, Wheelset::paper(), { k_y: 3.0e4, .. })`.
+#[macro_export]
+macro_rules! with_wheelset {
+    ($t:ident, $from:expr, { $($f:ident: $v:expr),* $(,)? }) => {{
+        let from = &$from;
+        $t {
+            a: from.a,
+            r0: from.r0,
+            lambda: from.lambda,
+            m: from.m,
+            I1: from.I1,
+            I2: from.I2,
+            f11: from.f11,
+            f12: from.f12,
+            f22: from.f22,
+            f33: from.f33,
+            W_A: from.W_A,
+            mu: from.mu,
+            k_f: from.k_f,
+            delta_f: from.delta_f,
+            $($f: $v),*
+        }
+    }};
+}
+
 impl WheelsetOnRails {
     /// The parameters of the paper's section 5 that the wheelset on the rails uses.
     pub fn paper() -> Self {
-        let w = Wheelset::paper();
-        WheelsetOnRails {
-            a: w.a,
-            r0: w.r0,
-            lambda: w.lambda,
-            m: w.m,
-            I1: w.I1,
-            I2: w.I2,
-            f11: w.f11,
-            f12: w.f12,
-            f22: w.f22,
-            f33: w.f33,
-            W_A: w.W_A,
-            mu: w.mu,
-            k_f: w.k_f,
-            delta_f: w.delta_f,
-        }
+        crate::with_wheelset!(WheelsetOnRails, Wheelset::paper(), {})
     }
 }
 paper_parameters!(WheelsetLiteral, mu: 0.3, k_f: 1.46e7, delta_f: 9.1e-3);

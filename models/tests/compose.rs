@@ -5,28 +5,14 @@
 macro_rules! from_paper {
     ($t:ident, $w:expr) => {{
         let w = $w;
-        $t {
-            a: w.a,
-            r0: w.r0,
-            lambda: w.lambda,
-            m: w.m,
-            I1: w.I1,
-            I2: w.I2,
-            f11: w.f11,
-            f12: w.f12,
-            f22: w.f22,
-            f33: w.f33,
-            W_A: w.W_A,
-            mu: w.mu,
-            k_f: w.k_f,
-            delta_f: w.delta_f,
+        models::with_wheelset!($t, w, {
             k_x: w.k_x,
             c_x: w.c_x,
             k_y: w.k_y,
             c_y: w.c_y,
             k_psi: w.k_psi,
             c_psi: w.c_psi,
-        }
+        })
     }};
 }
 
