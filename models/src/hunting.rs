@@ -59,16 +59,22 @@ pub struct Hunting {
     pub hopf: Hopf,
     /// The branch of hunting orbits.
     pub branch: Branch,
-    /// Its folds.
-    pub folds: Vec<f64>,
-    /// The lowest speed with a stable hunting orbit.
-    pub nonlinear_critical: Option<f64>,
 }
 
 impl Hunting {
     /// Sub- or supercritical.
     pub fn kind(&self) -> HopfType {
         self.branch.kind
+    }
+
+    /// The branch's folds.
+    pub fn folds(&self) -> &[f64] {
+        &self.branch.folds
+    }
+
+    /// The nonlinear critical speed: the lowest speed with a stable hunting orbit.
+    pub fn nonlinear_critical(&self) -> Option<f64> {
+        self.branch.lowest_stable()
     }
 }
 
@@ -114,8 +120,6 @@ pub fn hunting<M: Flow + LinearModel + Clone>(
     Ok(Hunting {
         spec,
         linear_critical,
-        folds: branch.folds.clone(),
-        nonlinear_critical: branch.lowest_stable(),
         hopf,
         branch,
     })

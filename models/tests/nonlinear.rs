@@ -321,9 +321,9 @@ fn wheelset_hunting() -> (Wheelset, Hunting) {
 fn wheelset_hunting_by_continuation_and_by_simulation() {
     let (w, h) = wheelset_hunting();
     assert_eq!(h.kind(), HopfType::Subcritical);
-    assert_eq!(h.folds.len(), 1, "{:?}", h.folds);
-    let fold = h.nonlinear_critical.unwrap();
-    assert!((fold - h.folds[0]).abs() < 1e-9);
+    assert_eq!(h.folds().len(), 1, "{:?}", h.folds());
+    let fold = h.nonlinear_critical().unwrap();
+    assert!((fold - h.folds()[0]).abs() < 1e-9);
     assert!(fold < h.hopf.p);
     // Orbits well away from the Hopf point: the residual, multipliers and period.
     orbit_checks::<8, _>(
@@ -423,7 +423,7 @@ fn bogie_hunting_by_continuation_and_by_simulation() {
     let names = Bogie::NONLINEAR_STATE_NAMES;
     let lead_y = names.iter().position(|s| *s == "lead_y").unwrap();
     let lead_u5 = names.iter().position(|s| *s == "lead_u5").unwrap();
-    let fold = h.nonlinear_critical.unwrap();
+    let fold = h.nonlinear_critical().unwrap();
     orbit_checks::<20, _>(
         b,
         &h,
@@ -450,7 +450,7 @@ fn bogie_hunting_by_continuation_and_by_simulation() {
         "bogie: Hopf {} ({:?}), folds {:?}, nonlinear critical {fold}, stepwise {sim}",
         h.hopf.p,
         h.kind(),
-        h.folds
+        h.folds()
     );
     assert!(
         (sim - fold).abs() < 0.01 * fold,

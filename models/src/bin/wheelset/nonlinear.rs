@@ -65,7 +65,7 @@ fn row<const N: usize, M: Flow + LinearModel + Clone>(
     if let Ok(h) = &h {
         at_1_1 = cycle_at(model, h, amp, setup.clearance, 1.1 * h.linear_critical)
             .map_err(|e| e.to_string());
-        if let Some(fold) = h.nonlinear_critical {
+        if let Some(fold) = h.nonlinear_critical() {
             stepwise = cycle_at(model, h, amp, setup.clearance, 1.02 * fold)
                 .map_err(|e| e.to_string())
                 .and_then(|start| {
@@ -160,7 +160,7 @@ pub fn print(rows: &[NonlinearRow]) {
                     kind(h.kind()),
                     h.hopf.omega / std::f64::consts::TAU
                 );
-                let folds: Vec<String> = h.folds.iter().map(|f| kmh(*f)).collect();
+                let folds: Vec<String> = h.folds().iter().map(|f| kmh(*f)).collect();
                 println!(
                     "    folds: {}",
                     if folds.is_empty() {
@@ -169,7 +169,7 @@ pub fn print(rows: &[NonlinearRow]) {
                         folds.join(", ")
                     }
                 );
-                match h.nonlinear_critical {
+                match h.nonlinear_critical() {
                     Some(v) => println!("    nonlinear critical speed, continuation: {}", kmh(v)),
                     None => println!("    nonlinear critical speed, continuation: no stable orbit"),
                 }
@@ -208,7 +208,7 @@ pub fn print(rows: &[NonlinearRow]) {
                 "    mu = 0.15: Hopf {} ({}), nonlinear critical speed {}",
                 kmh(l.hopf.p),
                 kind(l.kind()),
-                l.nonlinear_critical.map_or("none".into(), kmh)
+                l.nonlinear_critical().map_or("none".into(), kmh)
             );
         }
     }
@@ -228,8 +228,8 @@ pub fn json(rows: &[NonlinearRow]) -> Value {
                 "hopf_speed_kmh": r6(h.hopf.p * 3.6),
                 "hopf_frequency_hz": r6(h.hopf.omega / std::f64::consts::TAU),
                 "hopf_type": kind(h.kind()),
-                "fold_speeds_kmh": h.folds.iter().map(|f| r6(f * 3.6)).collect::<Vec<_>>(),
-                "nonlinear_critical_speed_kmh": h.nonlinear_critical.map(|v| r6(v * 3.6)),
+                "fold_speeds_kmh": h.folds().iter().map(|f| r6(f * 3.6)).collect::<Vec<_>>(),
+                "nonlinear_critical_speed_kmh": h.nonlinear_critical().map(|v| r6(v * 3.6)),
                 "nonlinear_critical_speed_stepwise_kmh": r.stepwise.as_ref().ok().map(|v| r6(v * 3.6)),
                 "at_1_1_linear": r.at_1_1.as_ref().ok().map(|c| json!({
                     "speed_kmh": r6(c.speed * 3.6),
@@ -241,7 +241,7 @@ pub fn json(rows: &[NonlinearRow]) -> Value {
                 "mu_0_15": r.low_friction.as_ref().ok().map(|l| json!({
                     "hopf_speed_kmh": r6(l.hopf.p * 3.6),
                     "hopf_type": kind(l.kind()),
-                    "nonlinear_critical_speed_kmh": l.nonlinear_critical.map(|v| r6(v * 3.6)),
+                    "nonlinear_critical_speed_kmh": l.nonlinear_critical().map(|v| r6(v * 3.6)),
                 })),
             }),
             Err(e) => json!({ "error": e }),
@@ -278,7 +278,7 @@ pub fn write(dir: &Path, rows: &[NonlinearRow], w: &mut Written) {
             ),
             (format!("Hopf {} km/h", kmh(h.hopf.p)), h.hopf.p),
         ];
-        if let Some(v) = h.nonlinear_critical {
+        if let Some(v) = h.nonlinear_critical() {
             marks.push((format!("nonlinear critical {} km/h", kmh(v)), v));
         }
         let panel = diagram_panel(
