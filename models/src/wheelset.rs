@@ -240,9 +240,10 @@ macro_rules! paper_parameters {
 }
 paper_parameters!(Wheelset, mu: 0.3, k_f: 1.46e7, delta_f: 9.1e-3);
 
-/// A parameter struct that holds the wheelset's parameters (those of
-/// [`WheelsetBody`]): every one of them copied from `$from` (any value with those
-/// fields, a [`Wheelset`] or a [`Bogie`](crate::Bogie)), the others given:
+/// A parameter struct that holds the wheelset's parameters (those of the
+/// `WheelsetBody` fragment): every one of them copied from `$from` (any value with
+/// those fields, a [`Wheelset`](crate::Wheelset) or a [`Bogie`](crate::Bogie)), the
+/// others given:
 /// `with_wheelset!(Wagon, Wheelset::paper(), { k_y: 3.0e4, .. })`.
 #[macro_export]
 macro_rules! with_wheelset {
