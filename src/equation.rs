@@ -33,6 +33,10 @@ pub enum EquationKind {
     /// A row of Kane's equations `M(q) u' = f(q, u, t)`, full nonlinear, written
     /// over the model's `INTERMEDIATES`.
     Nonlinear,
+    /// The auxiliary equation of a constraint force (`constraint_force N_L: along l.z
+    /// at P;`), one row of `A N = b`, full nonlinear, over the model's
+    /// `INTERMEDIATES`; `of` is the force's name.
+    ConstraintForce,
 }
 
 /// One derived equation, as plain text and LaTeX.

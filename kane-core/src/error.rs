@@ -103,6 +103,18 @@ pub enum Error {
         /// The state (or, for a linear mass matrix, the parameters), by name.
         state: Vec<(String, f64)>,
     },
+    /// The auxiliary equations of the constraint forces are singular, or too
+    /// ill-conditioned to solve, at a state: the declared directions do not determine
+    /// the forces (two normal forces along one direction through one body, say).
+    SingularConstraintForces {
+        /// The reciprocal condition estimate found (see
+        /// [`runtime::RCOND_MIN`](crate::runtime::RCOND_MIN)).
+        rcond: f64,
+        /// The state, by name.
+        state: Vec<(String, f64)>,
+    },
+    /// Constraint forces asked for in a model that declares none.
+    NoConstraintForces,
     /// A symbol handle or id that belongs to another context.
     ForeignHandle {
         /// Description of the handle.
@@ -349,6 +361,24 @@ impl fmt::Display for Error {
                     .map(|(n, v)| format!("{n} = {v}"))
                     .collect::<Vec<_>>()
                     .join(", ")
+            ),
+            Error::SingularConstraintForces { rcond, state } => write!(
+                f,
+                "the constraint forces are not determined (their auxiliary equations have \
+                 reciprocal condition estimate {rcond:e}, below {:e}) at {}: give each \
+                 constraint force a direction its body can move along independently of the \
+                 others",
+                crate::runtime::RCOND_MIN,
+                state
+                    .iter()
+                    .map(|(n, v)| format!("{n} = {v}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            Error::NoConstraintForces => write!(
+                f,
+                "the model declares no constraint force: declare one with \
+                 `constraint_force N_L: along l.z at P;`"
             ),
             Error::ForeignHandle { what } => write!(f, "{what} does not belong to this context"),
             Error::UnknownFrame { what } => write!(f, "unknown {what}"),

@@ -247,6 +247,35 @@ pub fn solve_columns<const N: usize, const K: usize>(
     Ok(())
 }
 
+/// Solve `A N = b` for the constraint forces in place (`b` is column 0 of `rhs`
+/// and becomes `N`), and with the same factors the further columns of `rhs` (the
+/// right sides of their derivatives): `A` given by its columns as for
+/// [`Factored::new`]. A reciprocal condition estimate below [`RCOND_MIN`] is
+/// [`Error::SingularConstraintForces`], with the state by name.
+pub fn solve_constraint_forces<const K: usize, const C: usize>(
+    a: &[[f64; K]; K],
+    rhs: &mut [[f64; K]; C],
+    state_names: &[&str],
+    state: &[f64],
+) -> Result<()> {
+    let fail = |rcond: f64| Error::SingularConstraintForces {
+        rcond,
+        state: state_names
+            .iter()
+            .zip(state)
+            .map(|(n, v)| ((*n).to_string(), *v))
+            .collect(),
+    };
+    let lu = Factored::new(a).ok_or_else(|| fail(0.0))?;
+    if lu.rcond.is_nan() || lu.rcond < RCOND_MIN {
+        return Err(fail(lu.rcond));
+    }
+    for col in rhs.iter_mut() {
+        lu.solve(col);
+    }
+    Ok(())
+}
+
 fn singular_at(rcond: f64, inputs: &[(&str, f64)]) -> Error {
     Error::SingularMass {
         rcond,

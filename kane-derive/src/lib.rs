@@ -36,6 +36,7 @@
 //!     torque(D) = -k*psi*N.z;                  // a torque on a frame (adds up)
 //!     constraint "(22) contact": dot(vel(P), l.z) == 0;   // velocity constraint
 //!     holonomic "height": z - r0 == 0;                    // configuration constraint
+//!     constraint_force N_L: along l.z at P;    // a non-contributing force, solved for
 //!     independent { u3, u5 }                   // the other speeds are dependent
 //!     small { states: 1 [psi, y, u3, u5], lambda: 1 [lambda] }
 //!     operating { u2 = Omega, q5 = lam }       // nonzero operating values (constants)
@@ -174,7 +175,8 @@
 //!   `NONLINEAR_STATE_NAMES` when `rhs` is emitted;
 //! - `Wheelset::EQUATIONS` (`[kane::Equation; n]`: every kinematic equation, dependent
 //!   speed, linear first-order equation, state rate, integrated constraint,
-//!   second-order equation, matrix and nonlinear equation, each with its
+//!   second-order equation, matrix, nonlinear equation and constraint force's
+//!   auxiliary equation, each with its
 //!   `kane::EquationKind` and owner, as text and LaTeX, in full and short over the
 //!   named intermediates) and `Wheelset::INTERMEDIATES` (`[kane::Intermediate; n]`:
 //!   the user's `let`s and shared or long subexpressions, like Autolev's Z variables);
@@ -195,6 +197,14 @@
 //!   Result<SMatrix, _>`, the exact Jacobian of `rhs` from symbolic partial
 //!   derivatives; at the operating point it is the state matrix linearised in the
 //!   states only, exact in every parameter (the conicity too);
+//! - with `constraint_force N_L: along l.z at P;` (an auxiliary speed lets the body
+//!   of `P` move along the direction, at the base point of `P`'s two-point theorem
+//!   when `P` is `on` a frame): `CONSTRAINT_FORCE_NAMES`, `fn constraint_forces(&self,
+//!   speed, t, &SVector) -> Result<SVector<f64, K>, _>` (the magnitudes from the
+//!   auxiliary equations `A(q) N = b(q, u, u', t)` with the accelerations of `rhs`; a
+//!   `SingularConstraintForces` error when the directions do not separate them), and
+//!   with `jacobian` also `fn constraint_forces_jacobian` (the magnitudes and their
+//!   exact derivative in the state along the motion); `rhs` is emitted with them;
 //! - `impl kane::LinearModel for Wheelset` (`stability`, `critical_speed`, `modes`).
 //!
 //! Every generated function checks its inputs and results: a NaN or infinite

@@ -167,6 +167,16 @@ pub enum Item {
     },
     /// `constraint label: lhs == rhs;` or `holonomic label: lhs == rhs;`.
     Constraint(ConstraintDecl),
+    /// `constraint_force N_L: along l.z at P;`: a non-contributing force of unknown
+    /// magnitude brought into evidence by an auxiliary speed.
+    ConstraintForce {
+        /// The magnitude's name.
+        name: Ident,
+        /// The direction (a vector expression).
+        along: Expr,
+        /// The point of application.
+        at: Ident,
+    },
     /// `independent { u3, u5 }`.
     Independent(Vec<Ident>),
     /// `small { states: 1 [..], lambda: 1 [lambda] }`.

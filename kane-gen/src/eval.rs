@@ -204,6 +204,13 @@ impl Scope {
                     "`{i}` is a frame: use one of its unit vectors, `{i}.x`, `{i}.y` or `{i}.z`"
                 ),
             )),
+            Binding::Output => Err(err(
+                e,
+                format!(
+                    "`{i}` is a constraint force: an output of the model (the generated \
+                     `constraint_forces` gives it), not a value for expressions"
+                ),
+            )),
             Binding::Point(_) => Err(err(
                 e,
                 format!(

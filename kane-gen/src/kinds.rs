@@ -24,6 +24,8 @@ pub enum Kind {
     Let,
     /// A body or particle (a namespace of their own).
     Body,
+    /// The magnitude of a constraint force (an output, not an input of any equation).
+    ConstraintForce,
 }
 
 impl Kind {
@@ -48,6 +50,7 @@ impl fmt::Display for Kind {
             Kind::Time => "time",
             Kind::Let => "`let` quantity",
             Kind::Body => "body",
+            Kind::ConstraintForce => "constraint force",
         })
     }
 }
@@ -67,6 +70,7 @@ pub const STATEMENT_WORDS: &[&str] = &[
     "particle",
     "include",
     "constraint",
+    "constraint_force",
     "holonomic",
     "independent",
     "small",
@@ -78,7 +82,7 @@ pub const STATEMENT_WORDS: &[&str] = &[
 /// The statements, as a message lists them.
 pub const STATEMENTS: &str = "`parameters`, `speed`, `time`, `newtonian`, `coordinates`, \
     `speeds`, `frame`, `point`, `let`, `ang_vel(..) =`, `vel(..) =`, `rate(..) =`, \
-    `force(..) =`, `torque(..) =`, `body`, `particle`, `constraint`, `holonomic`, \
+    `force(..) =`, `torque(..) =`, `body`, `particle`, `constraint`, `constraint_force`, `holonomic`, \
     `independent`, `small`, `operating`, `emit`, `extern fn` or `include`";
 
 /// A form the generated code may contain (`emit { .. }`).

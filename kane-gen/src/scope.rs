@@ -30,6 +30,8 @@ pub enum Binding {
     Symbol(Symbol),
     /// A named intermediate quantity (`let`).
     Value(Value),
+    /// The magnitude of a constraint force: an output, never a value in expressions.
+    Output,
 }
 
 /// Names in scope, and the context and model they live in.

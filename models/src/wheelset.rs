@@ -177,10 +177,16 @@ kane::model! {
 kane::model! {
     /// The Tu (2020) wheelset on tangent track: [`WheelsetOnRails`] plus the
     /// suspension (68)-(70) to a frame moving at V, so its longitudinal spring and
-    /// damper act on `x - V t` and `u4 - V` and vanish at constant V.
+    /// damper act on `x - V t` and `u4 - V` and vanish at constant V; and the normal
+    /// contact forces `N_L`, `N_R` of (99)-(101) as constraint forces
+    /// (`Wheelset::constraint_forces`).
     pub model Wheelset {
         include crate::wheelset::WheelsetOnRails;
         include crate::wheelset::WheelsetSuspension;
+        // The normal contact forces (99), brought into evidence by auxiliary speeds of
+        // G along the contact normals: (100)-(101), and from them (102)-(103).
+        constraint_force N_L: along l.z at P;
+        constraint_force N_R: along r.z at Q;
         emit { second_order, state_matrix, nonlinear, jacobian }
     }
 }

@@ -24,6 +24,8 @@ kane::model! {
         time t;
         force(G) = -(2*k_x*(x - V*t) + 2*c_x*(u4 - V))*N.x - (2*k_y*y + 2*c_y*u5)*N.y;
         torque(D) = -(k_psi*psi + c_psi*u3)*N.z;
+        constraint_force N_L: along l.z at P;
+        constraint_force N_R: along r.z at Q;
     }
 }
 
@@ -37,6 +39,11 @@ fn a_wheelset_included_from_another_crate_is_the_wheelset() {
     let a: Vec<&str> = Rebuilt::EQUATIONS.iter().map(|e| e.text).collect();
     let b: Vec<&str> = models::Wheelset::EQUATIONS.iter().map(|e| e.text).collect();
     assert_eq!(a, b);
+    let x = kane::SVector::<f64, 8>::from_fn(|i, _| 1e-3 * (i as f64 + 1.0));
+    assert_eq!(
+        r.constraint_forces(30.0, 0.0, &x).unwrap(),
+        w.constraint_forces(30.0, 0.0, &x).unwrap()
+    );
 }
 
 kane::model! {

@@ -18,6 +18,7 @@ mod linearize;
 mod model;
 #[cfg(feature = "numeric")]
 mod numeric;
+mod reaction;
 mod vector;
 
 pub use body::{Body, Inertia, Particle};
@@ -30,4 +31,5 @@ pub use linearize::{Linear, Route};
 pub use model::{ConstraintKind, Model, Point};
 #[cfg(feature = "numeric")]
 pub use numeric::{NonlinearRhs, StateMatrix};
+pub use reaction::ConstraintForceSystem;
 pub use vector::Vector;

@@ -105,6 +105,8 @@ pub struct Model {
     pub(crate) auxiliary: Vec<(Symbol, Point, Vector)>,
     /// Non-contributing (constraint) forces, which enter only the auxiliary equations.
     pub(crate) constraint_forces: Vec<(Point, Vector)>,
+    /// The magnitudes of [`Model::constraint_force_along`], in order.
+    pub(crate) reactions: Vec<Symbol>,
 }
 
 impl Model {
@@ -132,6 +134,7 @@ impl Model {
             time: None,
             auxiliary: Vec::new(),
             constraint_forces: Vec::new(),
+            reactions: Vec::new(),
         }
     }
 

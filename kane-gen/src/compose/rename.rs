@@ -50,6 +50,7 @@ pub fn declarations(items: &[Item]) -> Vec<Declaration> {
             Item::Point { name, .. } => push(name, Kind::Point, None),
             Item::Let { name, .. } => push(name, Kind::Let, None),
             Item::Body { name, .. } | Item::Particle { name, .. } => push(name, Kind::Body, None),
+            Item::ConstraintForce { name, .. } => push(name, Kind::ConstraintForce, None),
             _ => {}
         }
     }
@@ -322,6 +323,16 @@ fn rename_item(r: &mut Renamer, item: Item, alias: Option<&str>) -> Option<Item>
             r.expr(&mut c.lhs);
             r.expr(&mut c.rhs);
             Item::Constraint(c)
+        }
+        Item::ConstraintForce {
+            mut name,
+            mut along,
+            mut at,
+        } => {
+            r.ident(&mut name);
+            r.expr(&mut along);
+            r.ident(&mut at);
+            Item::ConstraintForce { name, along, at }
         }
         Item::Independent(mut list) => {
             list.iter_mut().for_each(|i| r.ident(i));

@@ -4,7 +4,7 @@
 //! select them by kind, never by label text.
 
 use crate::diag::internal;
-use kane_core::mechanics::{Derivation, KaneEquations, Linear, LinearForms};
+use kane_core::mechanics::{ConstraintForceSystem, Derivation, KaneEquations, Linear, LinearForms};
 use kane_core::{Context, Id, Intermediates, latex_name};
 use proc_macro2::{Span, TokenStream};
 use quote::{format_ident, quote};
@@ -35,6 +35,9 @@ pub enum Kind {
     /// A row of Kane's equations `M(q) u' = f(q, u, t)`, full nonlinear, over the
     /// named intermediates.
     Nonlinear,
+    /// The auxiliary equation of a constraint force, `A N = b` (one row), full
+    /// nonlinear, over the named intermediates.
+    ConstraintForce,
 }
 
 impl Kind {
@@ -237,7 +240,11 @@ fn derivative(cx: &mut Context, s: kane_core::Symbol, span: Span) -> syn::Result
 /// nonlinear equations when given, with short forms over `inter`.
 pub fn collect<'a>(
     cx: &mut Context,
-    (d, nonlinear): (&Derivation<'_>, Option<&KaneEquations>),
+    (d, nonlinear, reactions): (
+        &Derivation<'_>,
+        Option<&KaneEquations>,
+        Option<&ConstraintForceSystem>,
+    ),
     lin: &Linear,
     forms: &LinearForms,
     inter: &'a Intermediates,
@@ -287,6 +294,27 @@ pub fn collect<'a>(
                 label,
                 &lhs,
                 Err(nl.forcing[r]),
+                false,
+            );
+        }
+    }
+    // The constraint forces' auxiliary equations, row by row.
+    if let Some(sys) = reactions {
+        let unknowns: Vec<Id> = sys.unknowns.iter().map(|s| cx.sym(*s)).collect();
+        for (r, s) in sys.unknowns.iter().enumerate() {
+            let n = cx.name(*s).to_string();
+            let lhs: Vec<(Id, Id)> = sys.coefficients[r]
+                .iter()
+                .copied()
+                .zip(unknowns.iter().copied())
+                .collect();
+            eqs.push_linear(
+                cx,
+                Kind::ConstraintForce,
+                &n,
+                format!("constraint force {n}"),
+                &lhs,
+                Err(sys.rest[r]),
                 false,
             );
         }

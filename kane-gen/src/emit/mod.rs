@@ -9,6 +9,7 @@ mod items;
 mod jacobian;
 mod linear;
 mod nonlinear;
+mod reactions;
 mod second_order;
 
 pub use equations::{Eq, Equations, Kind as EquationKind};
@@ -64,7 +65,26 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         };
         return Err(syn::Error::new(at, msg));
     }
-    let nonlinear = if low.forms.nonlinear {
+    let has_reactions = !model.constraint_force_unknowns().is_empty();
+    let reactions = if has_reactions {
+        let mut sys = d.constraint_force_system(cx).map_err(|e| {
+            sites.error(
+                Stage::Other,
+                "cannot form the constraint forces' equations",
+                e,
+            )
+        })?;
+        let simplified = cx.simplify_trig_all(&sys.rest).map_err(simplify)?;
+        sys.rest = simplified;
+        for row in &mut sys.coefficients {
+            *row = cx.simplify_trig_all(row).map_err(simplify)?;
+        }
+        sys.equations = cx.simplify_trig_all(&sys.equations).map_err(simplify)?;
+        Some(sys)
+    } else {
+        None
+    };
+    let nonlinear = if low.forms.nonlinear || has_reactions {
         let mut nl = d
             .equations(cx)
             .map_err(|e| sites.error(Stage::Other, "cannot derive the nonlinear equations", e))?;
@@ -99,6 +119,10 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         roots.extend(nl.mass.iter().flatten());
         roots.extend(&nl.forcing);
     }
+    if let Some(sys) = &reactions {
+        roots.extend(sys.coefficients.iter().flatten());
+        roots.extend(&sys.rest);
+    }
     let let_values: Vec<kane_core::Id> = scope_lets.iter().map(|l| l.1).collect();
     let let_values = cx.simplify_trig_all(&let_values).map_err(simplify)?;
     let lets: Vec<(String, kane_core::Id)> = scope_lets
@@ -109,7 +133,14 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
     let names_in_use = &*scope_names;
     let taken = |n: &str| names_in_use.contains_key(n) || cx.lookup(n).is_ok();
     let inter = cx.intermediates(&roots, &lets, &taken);
-    let eqs = equations::collect(cx, (&d, nonlinear.as_ref()), &lin, &forms, &inter, span)?;
+    let eqs = equations::collect(
+        cx,
+        (&d, nonlinear.as_ref(), reactions.as_ref()),
+        &lin,
+        &forms,
+        &inter,
+        span,
+    )?;
     let defs = inter.definitions(cx);
 
     let params: Vec<Symbol> = low.params.iter().map(|p| p.1).collect();
@@ -131,6 +162,29 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         _ => None,
     };
 
+    let accelerations: Vec<Symbol> = match &nonlinear {
+        Some(nl) if has_reactions => nl
+            .speeds
+            .iter()
+            .map(|u| {
+                cx.derivative_symbol(*u)
+                    .ok_or_else(|| crate::diag::internal(span, "a speed without a derivative"))
+            })
+            .collect::<syn::Result<_>>()?,
+        _ => Vec::new(),
+    };
+    let mut extended_state: Vec<Symbol> = nonlinear_state.clone().unwrap_or_default();
+    extended_state.extend(&accelerations);
+    let reaction_partials = match &reactions {
+        Some(sys) if partials.is_some() => Some(reactions::partials(
+            cx,
+            sys,
+            nonlinear_state.as_deref().unwrap_or_default(),
+            &accelerations,
+            &sites,
+        )?),
+        _ => None,
+    };
     // The closed-form state matrix divides by the mass matrix's diagonal: built while
     // the context may still grow, before the emitters only read it.
     let assembly = if low.forms.state_matrix {
@@ -225,6 +279,24 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
                 time.is_some(),
             )?);
         }
+    }
+    if let (Some(sys), Some(nl)) = (&reactions, &nonlinear) {
+        let syms = Symbols {
+            cx,
+            params: &params,
+            speed,
+            time,
+            state: &extended_state,
+        };
+        let docs = eqs.of(&[Kind::ConstraintForce]);
+        let parts = reactions::Parts {
+            sys,
+            partials: reaction_partials.as_ref(),
+            n_q: d.constrained_kinematic.len(),
+            n_u: nl.speeds.len(),
+            docs: &docs,
+        };
+        functions.extend(reactions::items(cx, &parts, &syms, &sites, vis)?);
     }
     // No speed parameter: the state matrix is constant in `speed`.
     let speed_degrees = match speed {

@@ -93,6 +93,46 @@ impl Lowered {
         }
     }
 
+    /// `constraint_force N_L: along l.z at P;`: kane-core places the auxiliary speed
+    /// (at the base point of `P`'s two-point theorem when `P` is `on` a frame).
+    pub(super) fn constraint_force(
+        &mut self,
+        name: &Ident,
+        along: &Expr,
+        at: &Ident,
+    ) -> Lowering<()> {
+        if let Some(e) = self.wrong_target(
+            at,
+            Kind::Point,
+            "a constraint force acts at a point: `constraint_force N_L: along l.z at P;`",
+        ) {
+            return Err(e);
+        }
+        let point = self.scope.point(&as_expr(at))?;
+        let dir = self
+            .scope
+            .vector_as(along, "the direction of a constraint force")?;
+        if dir.is_zero()
+            || dir
+                .parts()
+                .all(|(_, c)| c.iter().all(|x| self.scope.cx.is_zero(*x)))
+        {
+            return Err(err(
+                along,
+                "the direction of a constraint force is zero: give the direction the force acts \
+                 along, e.g. `along l.z`",
+            ));
+        }
+        self.scope.check_free(name)?;
+        let cx = &mut self.scope.cx;
+        self.scope
+            .model
+            .constraint_force_along(cx, &name.to_string(), point, dir)
+            .map_err(|e| core(name, e))?;
+        self.scope
+            .bind(name, crate::scope::Binding::Output, Kind::ConstraintForce)
+    }
+
     /// Where a load was written, with its components (an included load at the model's
     /// name: its tokens are another model's).
     fn record_load(&mut self, expr: &Expr, v: &kane_core::mechanics::Vector) {

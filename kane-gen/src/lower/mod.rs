@@ -140,9 +140,10 @@ fn declared(item: &Item) -> Vec<Ident> {
         }
         Item::Speed(n) => vec![n.name.clone()],
         Item::Time(t) => vec![t.clone()],
-        Item::Frame { name, .. } | Item::Point { name, .. } | Item::Let { name, .. } => {
-            vec![name.clone()]
-        }
+        Item::Frame { name, .. }
+        | Item::Point { name, .. }
+        | Item::Let { name, .. }
+        | Item::ConstraintForce { name, .. } => vec![name.clone()],
         _ => Vec::new(),
     }
 }
@@ -266,6 +267,7 @@ impl Lowered {
                 Ok(())
             }
             Item::Constraint(c) => self.constraint(c),
+            Item::ConstraintForce { name, along, at } => self.constraint_force(&name, &along, &at),
             Item::Independent(list) => self.independent_list(list),
             Item::Small(groups) => self.small(groups),
             Item::Operating(list) => self.operating_block(list),

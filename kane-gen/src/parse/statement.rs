@@ -31,6 +31,8 @@ pub(crate) mod kw {
     syn::custom_keyword!(body);
     syn::custom_keyword!(particle);
     syn::custom_keyword!(constraint);
+    syn::custom_keyword!(constraint_force);
+    syn::custom_keyword!(along);
     syn::custom_keyword!(holonomic);
     syn::custom_keyword!(independent);
     syn::custom_keyword!(small);
@@ -241,6 +243,39 @@ fn assignment(input: ParseStream) -> syn::Result<Item> {
     Ok(Item::Assign { target, span, expr })
 }
 
+/// `N_L: along l.z at P;` after `constraint_force`.
+fn constraint_force(input: ParseStream) -> syn::Result<Item> {
+    const FORM: &str = "write `constraint_force N_L: along l.z at P;` (the magnitude's name, \
+                        the direction, the point the force acts at)";
+    let name: Ident = input
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), format!("expected a name: {FORM}")))?;
+    input
+        .parse::<Token![:]>()
+        .map_err(|e| syn::Error::new(e.span(), format!("expected `:` after the name: {FORM}")))?;
+    input
+        .parse::<kw::along>()
+        .map_err(|e| syn::Error::new(e.span(), format!("expected `along`: {FORM}")))?;
+    // The direction ends at `at`: parse it as an expression of the tokens before it.
+    let mut tokens = proc_macro2::TokenStream::new();
+    while !input.is_empty() && !input.peek(kw::at) && !input.peek(Token![;]) {
+        let tt: proc_macro2::TokenTree = input.parse()?;
+        tokens.extend([tt]);
+    }
+    if tokens.is_empty() {
+        return Err(input.error(format!("expected the direction after `along`: {FORM}")));
+    }
+    let along: Expr = syn::parse2(tokens)?;
+    input
+        .parse::<kw::at>()
+        .map_err(|e| syn::Error::new(e.span(), format!("expected `at` and a point: {FORM}")))?;
+    let at: Ident = input
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), format!("expected a point after `at`: {FORM}")))?;
+    semi(input, "the `constraint_force`", &at)?;
+    Ok(Item::ConstraintForce { name, along, at })
+}
+
 impl Parse for Item {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let attrs = input.call(Attribute::parse_outer)?;
@@ -328,6 +363,10 @@ impl Parse for Item {
             let name: Ident = input.parse()?;
             let fields = fields(input)?;
             return Ok(Item::Particle { name, fields });
+        }
+        if look.peek(kw::constraint_force) {
+            input.parse::<kw::constraint_force>()?;
+            return constraint_force(input);
         }
         if look.peek(kw::constraint) || look.peek(kw::holonomic) {
             let holonomic = input.peek(kw::holonomic);
