@@ -164,6 +164,18 @@
 //! at the statement they are about. `tests/ui/` in the `kane` package holds one
 //! example of each.
 //!
+//! ## Units
+//!
+//! Unit strings on parameters, the speed parameter, coordinates, speeds and `let`s
+//! (`let xi: "1" = ...;`) are SI products (`"N s/m"`, `"kg m^2"`, `"1"`; kg, m, s, A,
+//! K, rad, N, Pa, J, W, Hz, V, powers `^n`, one `/`), propagated through every
+//! expression (the time in s) and checked: sums, comparisons and constraints agree,
+//! `sin`/`exp`/... take dimensionless arguments, `min`/`hypot`/`deadzone`/`select`
+//! alike ones, and a force is N, a torque N m, a position m, a velocity m/s, an
+//! angular velocity rad/s, `rate(q)` the unit of `q` per second, a mass kg, an
+//! inertia kg m^2. Radians are dimensionless in comparisons. A symbol without a unit
+//! is not checked, nor what it enters.
+//!
 //! ## Generated items
 //!
 //! For `pub model Wheelset { ... }`:

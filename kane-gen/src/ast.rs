@@ -24,6 +24,7 @@ pub struct ModelDecl {
 }
 
 /// A name with its doc comments and optional unit.
+#[derive(Clone)]
 pub struct Named {
     /// Doc comments.
     pub docs: Vec<String>,
@@ -34,6 +35,7 @@ pub struct Named {
 }
 
 /// A group of small quantities: `states: 1 [psi, y]`.
+#[derive(Clone)]
 pub struct SmallGroup {
     /// The group's name.
     pub name: Ident,
@@ -46,6 +48,7 @@ pub struct SmallGroup {
 }
 
 /// What an assignment statement declares.
+#[derive(Clone)]
 pub enum Target {
     /// `ang_vel(F) = ...`: the angular velocity of frame `F` in the Newtonian frame.
     AngVel(Ident),
@@ -60,6 +63,7 @@ pub enum Target {
 }
 
 /// A constraint declaration.
+#[derive(Clone)]
 pub struct ConstraintDecl {
     /// `true` for `holonomic` (a configuration constraint).
     pub holonomic: bool,
@@ -74,6 +78,7 @@ pub struct ConstraintDecl {
 }
 
 /// `include path::Model as prefix { shared, names };`
+#[derive(Clone)]
 pub struct IncludeDecl {
     /// The included model's path (its last segment is its name).
     pub path: syn::Path,
@@ -89,6 +94,7 @@ pub struct IncludeDecl {
 
 /// `extern fn name(x, y) = path where d(x) = dx_path;`: a user's scalar Rust
 /// function, with the functions that are its partial derivatives.
+#[derive(Clone)]
 pub struct ExternFnDecl {
     /// Its name in expressions.
     pub name: Ident,
@@ -102,6 +108,7 @@ pub struct ExternFnDecl {
 }
 
 /// A statement of the model block.
+#[derive(Clone)]
 pub enum Item {
     /// `extern fn polach(x) = crate::creep::polach where d(x) = crate::creep::polach_dx;`.
     ExternFn(ExternFnDecl),
@@ -135,10 +142,12 @@ pub enum Item {
         /// `Base + vector`.
         expr: Expr,
     },
-    /// `let name = expr;`: a named scalar or vector.
+    /// `let name = expr;` or `let name: "unit" = expr;`: a named scalar or vector.
     Let {
         /// The name.
         name: Ident,
+        /// The declared unit, checked against the expression's.
+        unit: Option<LitStr>,
         /// Its value.
         expr: Expr,
     },

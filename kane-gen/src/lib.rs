@@ -12,7 +12,8 @@
 //! 2. [`ast`] and [`parse`] (with the bounds checked on raw tokens first,
 //!    [`parse::guard`]);
 //! 3. [`compose`] (the replay protocol of includes and the renaming of their names);
-//! 4. [`scope`] (names in scope) and [`eval`] (expressions to kane-core values);
+//! 4. [`scope`] (names in scope), [`eval`] (expressions to kane-core values) and
+//!    [`units`] (units propagated through the same expressions and checked);
 //! 5. [`lower`] (statements onto a kane-core model, by statement family) and
 //!    [`sites`] (kane-core's typed errors to spans);
 //! 6. [`emit`] (the generated items, by family), then [`expand`] on top.
@@ -47,6 +48,7 @@ pub mod lower;
 pub mod parse;
 pub mod scope;
 pub mod sites;
+pub mod units;
 
 pub use expand::{expand, guarded};
 pub use lower::Lowered;

@@ -15,6 +15,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("scope", 5),
     ("eval", 6),
     ("sites", 6),
+    ("units", 6),
     ("lower", 7),
     ("emit", 8),
     ("expand", 9),

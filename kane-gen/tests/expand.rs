@@ -247,13 +247,13 @@ fn the_speed_parameter_is_shared_by_name_and_unit() {
     );
     let e = errors(&with_parts(quote! {
         model M {
-            speed V: "km/h";
+            speed V: "rad/s";
             include crate::parts::Cart as c;
         }
     }));
     assert_eq!(e.len(), 1, "{e:?}");
     assert!(
-        e[0].starts_with("the speed parameter `V` is \"km/h\" here but \"m/s\" in `Cart`"),
+        e[0].starts_with("the speed parameter `V` is \"rad/s\" here but \"m/s\" in `Cart`"),
         "{e:?}"
     );
     // The same speed and time in two copies: declared once.
@@ -350,13 +350,13 @@ fn time_and_speed_may_be_declared_again_after_an_include() {
     let e = errors(&with_parts(quote! {
         model M {
             include crate::parts::Cart as c;
-            speed V: "km/h";
+            speed V: "rad/s";
         }
     }));
     assert_eq!(e.len(), 1, "{e:?}");
     assert!(
         e[0].starts_with(
-            "the speed parameter `V` is \"m/s\" in `include crate::parts::Cart as c` but \"km/h\" here"
+            "the speed parameter `V` is \"m/s\" in `include crate::parts::Cart as c` but \"rad/s\" here"
         ),
         "{e:?}"
     );

@@ -84,8 +84,8 @@ kane::model! {
         }
         /// Forward speed.
         speed V: "m/s";
-        coordinates { q1, q2, q3, q4, q5, q6, q7, q8 }
-        speeds { u1, u2, u3, u4, u5, u6, u7, u8 }
+        coordinates { q1: "m", q2: "m", q3: "rad", q4: "rad", q5: "rad", q6: "rad", q7: "rad", q8: "rad" }
+        speeds { u1: "m/s", u2: "m/s", u3: "rad/s", u4: "rad/s", u5: "rad/s", u6: "rad/s", u7: "rad/s", u8: "rad/s" }
         rate(q1) = u1;
         rate(q2) = u2;
         rate(q3) = u3;

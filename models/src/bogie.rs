@@ -63,8 +63,8 @@ kane::model! {
             l: "m",
         }
         time t;
-        coordinates { y_f, psi_f }
-        speeds { v_f, w_f }
+        coordinates { y_f: "m", psi_f: "rad" }
+        speeds { v_f: "m/s", w_f: "rad/s" }
         rate(y_f) = v_f;
         rate(psi_f) = w_f;
         frame F = N.rotate(z, psi_f);

@@ -75,8 +75,8 @@ kane::model! {
             /// Half the lateral spacing of the primary vertical springs.
             d_p: "m",
         }
-        coordinates { phi_f }
-        speeds { r_f }
+        coordinates { phi_f: "rad" }
+        speeds { r_f: "rad/s" }
         rate(phi_f) = r_f;
         frame R = F.rotate(x, phi_f);
         body frame_roll { frame: R, center: G_f, mass: 0, inertia: principal(R, I_fx, 0, 0) }
@@ -135,8 +135,8 @@ kane::model! {
             d_s: "m",
         }
         time t;
-        coordinates { y_c, psi_c, phi_c }
-        speeds { v_c, w_c, r_c }
+        coordinates { y_c: "m", psi_c: "rad", phi_c: "rad" }
+        speeds { v_c: "m/s", w_c: "rad/s", r_c: "rad/s" }
         rate(y_c) = v_c;
         rate(psi_c) = w_c;
         rate(phi_c) = r_c;

@@ -68,8 +68,8 @@ kane::model! {
         }
         /// Forward speed on the track.
         speed V: "m/s";
-        coordinates { x, y, z, psi, phi, spin }
-        speeds { u1, u2, u3, u4, u5, u6 }
+        coordinates { x: "m", y: "m", z: "m", psi: "rad", phi: "rad", spin: "rad" }
+        speeds { u1: "rad/s", u2: "rad/s", u3: "rad/s", u4: "m/s", u5: "m/s", u6: "m/s" }
         frame A = N.rotate(z, psi);
         frame B = A.rotate(x, phi);
         frame D = B.rotate(y, spin);

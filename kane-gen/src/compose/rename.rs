@@ -280,10 +280,14 @@ fn rename_item(r: &mut Renamer, item: Item, alias: Option<&str>) -> Option<Item>
             r.expr(&mut expr);
             Item::Point { name, on, expr }
         }
-        Item::Let { mut name, mut expr } => {
+        Item::Let {
+            mut name,
+            unit,
+            mut expr,
+        } => {
             r.ident(&mut name);
             r.expr(&mut expr);
-            Item::Let { name, expr }
+            Item::Let { name, unit, expr }
         }
         Item::Assign {
             mut target,

@@ -75,9 +75,12 @@ impl Lowered {
             })
             .collect();
         self.including += 1;
+        self.include_sites
+            .push((syn::spanned::Spanned::span(&inc.path), name.to_string()));
         for it in items {
             self.statement(it, diags);
         }
+        self.include_sites.pop();
         self.including -= 1;
         for d in &decls {
             self.origins.entry(renamed(&d.name)).or_insert(site.clone());

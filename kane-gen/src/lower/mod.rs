@@ -111,6 +111,11 @@ pub struct Lowered {
     seen: Seen,
     /// The `extern fn`s declared (by name), with their derivative functions.
     externs: BTreeMap<String, functions::Extern>,
+    /// The units of the names declared so far.
+    units: crate::units::Units,
+    /// The includes being lowered (innermost last): where a unit error in an
+    /// included statement is reported, and the included model's name.
+    include_sites: Vec<(Span, String)>,
 }
 
 /// Statements that may appear once.
@@ -175,6 +180,8 @@ pub fn lower(mut decl: ModelDecl) -> syn::Result<Lowered> {
         independent: None,
         seen: Seen::default(),
         externs: BTreeMap::new(),
+        units: crate::units::Units::default(),
+        include_sites: Vec::new(),
     };
     let mut diags = Diagnostics::default();
     for item in decl.items {
@@ -217,7 +224,11 @@ impl Lowered {
             .collect();
         // A name that is taken is reported before kane-core sees the statement.
         let free = names.iter().try_for_each(|n| self.scope.check_free(n));
-        if let Err(e) = free.and_then(|()| self.item(item)) {
+        let copy = item.clone();
+        if let Err(e) = free
+            .and_then(|()| self.item(item))
+            .and_then(|()| self.check_units(&copy))
+        {
             diags.push(e);
             // Names this statement failed to declare, or declared again: their later
             // uses would only repeat this error.
@@ -250,7 +261,7 @@ impl Lowered {
             Item::Speeds(list) => self.speeds(list),
             Item::Frame { name, expr } => self.frame(&name, &expr),
             Item::Point { name, on, expr } => self.point(&name, on.as_ref(), &expr),
-            Item::Let { name, expr } => {
+            Item::Let { name, expr, .. } => {
                 let v = self.scope.eval(&expr)?;
                 self.scope
                     .bind(&name, crate::scope::Binding::Value(v), Kind::Let)
@@ -273,6 +284,25 @@ impl Lowered {
             Item::Operating(list) => self.operating_block(list),
             Item::Emit(list) => self.emit_block(list),
             Item::ExternFn(decl) => self.extern_fn(decl),
+        }
+    }
+
+    /// The units of a statement that lowered: its own statement's errors where they
+    /// are, an included one's at the outermost `include` (its tokens are another
+    /// model's).
+    fn check_units(&mut self, item: &Item) -> crate::diag::Lowering<()> {
+        let scope = &self.scope;
+        let kinds = |n: &str| scope.kind(n);
+        match self.units.item(item, &kinds) {
+            Err(crate::diag::Failure::Error(e)) if !self.include_sites.is_empty() => {
+                let (span, _) = &self.include_sites[0];
+                let chain: Vec<&str> = self.include_sites.iter().map(|s| s.1.as_str()).collect();
+                Err(at(
+                    *span,
+                    format!("in the included `{}`: {e}", chain.join("` > `")),
+                ))
+            }
+            other => other,
         }
     }
 

@@ -347,10 +347,21 @@ impl Parse for Item {
         if look.peek(Token![let]) {
             input.parse::<Token![let]>()?;
             let name: Ident = input.parse()?;
+            let unit = if input.peek(Token![:]) {
+                input.parse::<Token![:]>()?;
+                Some(input.parse::<LitStr>().map_err(|e| {
+                    syn::Error::new(
+                        e.span(),
+                        "expected the unit as a string after `:`, e.g. `let xi: \"1\" = ...;`",
+                    )
+                })?)
+            } else {
+                None
+            };
             input.parse::<Token![=]>()?;
             let expr: Expr = input.parse()?;
             semi(input, "the `let`", &expr)?;
-            return Ok(Item::Let { name, expr });
+            return Ok(Item::Let { name, unit, expr });
         }
         if look.peek(kw::body) {
             input.parse::<kw::body>()?;
