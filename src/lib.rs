@@ -13,6 +13,29 @@ mod equation;
 mod linear_model;
 mod model_info;
 mod parameter;
+#[cfg(feature = "serde")]
+pub mod params;
+#[cfg(feature = "serde")]
+pub use serde;
+
+/// The generated `Serialize` and `Deserialize` impls, kept when this crate's feature
+/// `serde` is on (generated code is compiled in the user's crate, whose features are
+/// not this crate's: the switch is here).
+#[cfg(feature = "serde")]
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __serde_items {
+    ($($t:tt)*) => { $($t)* };
+}
+
+/// The generated `Serialize` and `Deserialize` impls, dropped: this crate's feature
+/// `serde` is off.
+#[cfg(not(feature = "serde"))]
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __serde_items {
+    ($($t:tt)*) => {};
+}
 
 pub use equation::{Equation, EquationKind, Intermediate, MissingEquation};
 pub use kane_core as core;

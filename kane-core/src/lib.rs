@@ -61,6 +61,7 @@ mod subs;
 mod symbol;
 mod trig;
 mod truncate;
+mod units;
 
 pub use build::MAX_NUMBER_BITS;
 pub use collect::Monomial;
@@ -76,3 +77,4 @@ pub use rational::Rational;
 pub use rust::{RustCode, RustSource, identifier};
 pub use symbol::{Role, Symbol, SymbolInfo};
 pub use truncate::Orders;
+pub use units::Unit;

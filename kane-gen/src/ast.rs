@@ -32,6 +32,8 @@ pub struct Named {
     pub name: Ident,
     /// The unit, as written after `:` (`a: "m"`).
     pub unit: Option<LitStr>,
+    /// The default value, after `=` (`a: "m" = 0.7176`), with its span.
+    pub default: Option<(f64, proc_macro2::Span)>,
 }
 
 /// A group of small quantities: `states: 1 [psi, y]`.

@@ -92,6 +92,73 @@ fn a_sweep_is_the_critical_speed_at_each_value() {
 }
 
 #[test]
+fn toml_files_with_units_checked_against_the_model() {
+    let dir = std::env::temp_dir().join(format!("kane-cli-toml-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let good = write(
+        "good.toml",
+        "# a wagon\nl = 3.0\nm_f = { value = 18000, unit = \"kg\" }\nk_y = \"3.5e4 N/m\"\n\
+         k_psi = { value = 1.2e5, unit = \"N m/rad\" }\n",
+    );
+    let j = json(&["--params", &good, "--json", "parameters"]);
+    let get = |n: &str| {
+        j.as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == n)
+            .unwrap()["value"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(
+        (get("l"), get("m_f"), get("k_y"), get("k_psi")),
+        (3.0, 18000.0, 3.5e4, 1.2e5)
+    );
+    let refused = |name: &str, text: &str, needles: &[&str]| {
+        let p = write(name, text);
+        let (code, out, err) = run(&["--params", &p, "parameters"]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(out.is_empty(), "{name}: {out}");
+        for n in needles {
+            assert!(err.contains(n), "{name}: `{n}` not in {err}");
+        }
+    };
+    refused(
+        "clash.toml",
+        "l = 3.0\nk_y = { value = 3e4, unit = \"N s/m\" }\n",
+        &[
+            "line 2",
+            "`k_y` is given in N s/m, but the model's unit is N/m",
+        ],
+    );
+    refused(
+        "prefix.toml",
+        "l = \"3 km\"\n",
+        &["line 1", "SI without prefixes"],
+    );
+    refused("malformed.toml", "l = = 3\n", &["not TOML at line 1"]);
+    refused(
+        "unknown.toml",
+        "l = 3.0\nm_f = 1\nmass = 2\n",
+        &["line 3", "unknown parameter `mass`", "m_f"],
+    );
+    refused(
+        "json_clash.json",
+        "{\"l\": 3.0,\n \"I_f\": {\"value\": 4e5, \"unit\": \"kg m\"}}",
+        &[
+            "line 2",
+            "`I_f` is given in kg m, but the model's unit is kg m^2",
+        ],
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn parameter_files_and_refusals() {
     let dir = std::env::temp_dir().join(format!("kane-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -173,6 +173,8 @@ pub fn model(p: Parts<'_>) -> TokenStream {
         _ => quote!(),
     };
     let name_text = name.to_string();
+    let default_impl = defaults(low);
+    let serde_impl = serde_items(low);
     let info_impl = quote! {
         impl ::kane::ModelInfo for #name {
             const NAME: &'static str = #name_text;
@@ -223,5 +225,56 @@ pub fn model(p: Parts<'_>) -> TokenStream {
         #state_impl
         #flow_impl
         #info_impl
+        #default_impl
+        #serde_impl
+    }
+}
+
+/// `impl Default` when every parameter declares a default value (`a: "m" = 0.7176`);
+/// nothing when none does. (Some but not all is an error of lowering.)
+fn defaults(low: &Lowered) -> TokenStream {
+    if low.params.is_empty() || low.params.iter().any(|(n, _)| n.default.is_none()) {
+        return quote!();
+    }
+    let name = &low.name;
+    let fields = low.params.iter().map(|(n, _)| {
+        let id = &n.name;
+        let v = n.default.map_or(0.0, |d| d.0);
+        quote!(#id: #v)
+    });
+    quote! {
+        impl ::core::default::Default for #name {
+            /// The default values the model declares.
+            fn default() -> Self {
+                Self { #(#fields),* }
+            }
+        }
+    }
+}
+
+/// `Serialize` and `Deserialize` (a map of every parameter by name), emitted only when
+/// the `kane` crate's feature `serde` is on: `kane::__serde_items!` expands to its
+/// input then, and to nothing otherwise.
+fn serde_items(low: &Lowered) -> TokenStream {
+    let name = &low.name;
+    let n = low.params.len();
+    let fields = low.params.iter().enumerate().map(|(i, (p, _))| {
+        let id = &p.name;
+        quote!(#id: __v[#i])
+    });
+    quote! {
+        ::kane::__serde_items! {
+            impl ::kane::serde::Serialize for #name {
+                fn serialize<S: ::kane::serde::Serializer>(&self, s: S) -> ::core::result::Result<S::Ok, S::Error> {
+                    ::kane::params::serialize(self, s)
+                }
+            }
+            impl<'de> ::kane::serde::Deserialize<'de> for #name {
+                fn deserialize<D: ::kane::serde::Deserializer<'de>>(d: D) -> ::core::result::Result<Self, D::Error> {
+                    let __v: [f64; #n] = ::kane::params::deserialize::<Self, D, #n>(d)?;
+                    ::core::result::Result::Ok(Self { #(#fields),* })
+                }
+            }
+        }
     }
 }

@@ -188,6 +188,9 @@ pub fn lower(mut decl: ModelDecl) -> syn::Result<Lowered> {
         out.statement(item, &mut diags);
     }
     out.finish_small(&mut diags);
+    if let Err(e) = out.check_defaults() {
+        diags.push(e);
+    }
     if out.scope.model.speeds().is_empty() {
         if !diags.has_errors() {
             diags.push(err(
@@ -284,6 +287,26 @@ impl Lowered {
             Item::Operating(list) => self.operating_block(list),
             Item::Emit(list) => self.emit_block(list),
             Item::ExternFn(decl) => self.extern_fn(decl),
+        }
+    }
+
+    /// Default values on every parameter or on none: `Default` needs them all.
+    fn check_defaults(&self) -> crate::diag::Lowering<()> {
+        let with = self.params.iter().find(|(n, _)| n.default.is_some());
+        let without = self.params.iter().find(|(n, _)| n.default.is_none());
+        match (with, without) {
+            (Some((w, _)), Some((o, _))) => {
+                let span = w.default.map_or(self.name.span(), |d| d.1);
+                Err(at(
+                    span,
+                    format!(
+                        "`{}` has a default value but `{}` has none: give every parameter a \
+                         default (then the model implements `Default`) or none",
+                        w.name, o.name
+                    ),
+                ))
+            }
+            _ => Ok(()),
         }
     }
 

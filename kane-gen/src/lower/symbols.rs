@@ -12,6 +12,16 @@ impl Lowered {
     fn symbols(&mut self, list: &[Named], kind: Kind) -> Lowering<Vec<Symbol>> {
         let mut out = Vec::with_capacity(list.len());
         for n in list {
+            if let (Some((_, span)), false) = (&n.default, kind == Kind::Parameter) {
+                return Err(crate::diag::at(
+                    *span,
+                    format!(
+                        "only parameters have default values: `{}` is a {kind}, whose value \
+                         is a state or an argument of the generated functions",
+                        n.name
+                    ),
+                ));
+            }
             let name = n.name.to_string();
             let (cx, model) = (&mut self.scope.cx, &mut self.scope.model);
             let s = match kind {

@@ -55,7 +55,44 @@ impl Parse for Named {
         } else {
             None
         };
-        Ok(Named { docs, name, unit })
+        let default = if input.peek(Token![=]) {
+            input.parse::<Token![=]>()?;
+            Some(default_value(input)?)
+        } else {
+            None
+        };
+        Ok(Named {
+            docs,
+            name,
+            unit,
+            default,
+        })
+    }
+}
+
+/// A default value: a number literal, possibly negated (`-1.5`, `8.67e4`).
+fn default_value(input: ParseStream) -> syn::Result<(f64, proc_macro2::Span)> {
+    let negative = input.peek(Token![-]);
+    if negative {
+        input.parse::<Token![-]>()?;
+    }
+    let lit: syn::Lit = input.parse().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            "expected a default value, a number such as `0.7176` or `8.67e4`",
+        )
+    })?;
+    let digits = match &lit {
+        syn::Lit::Float(f) => f.base10_digits().to_string(),
+        syn::Lit::Int(i) => i.base10_digits().to_string(),
+        _ => String::new(),
+    };
+    match digits.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok((if negative { -v } else { v }, lit.span())),
+        _ => Err(syn::Error::new(
+            lit.span(),
+            "expected a default value, a finite number such as `0.7176` or `8.67e4`",
+        )),
     }
 }
 

@@ -12,9 +12,7 @@
 //! its names and shapes are known to be right), and walks chains of binary operators
 //! along their left spine in a loop, as the evaluator does.
 
-mod algebra;
-
-pub use algebra::Unit;
+pub use kane_core::Unit;
 
 use crate::ast::{Item, Named, Target};
 use crate::diag::{Lowering, err};

@@ -1,7 +1,8 @@
-//! The unit algebra: SI base dimensions (kg, m, s, A, K) with the radian kept as a
+//! Units of measurement: SI base dimensions (kg, m, s, A, K) with the radian kept as a
 //! tracked but dimensionless factor, exponents in sixths (a square root of a square
 //! root is refused); parsing of unit strings (`"N s/m"`, `"kg m^2"`, `"1"`) and
-//! printing in the engineer's form (`N s/m`, not `kg/s`).
+//! printing in the engineer's form (`N s/m`, not `kg/s`). The macro checks a model's
+//! units with it at compile time; the command line checks parameter files with it.
 
 use std::fmt;
 
