@@ -10,6 +10,7 @@
 #[cfg(feature = "cli")]
 pub mod cli;
 mod equation;
+pub mod hunting;
 mod linear_model;
 mod model_info;
 mod parameter;

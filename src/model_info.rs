@@ -13,4 +13,10 @@ pub trait ModelInfo: Sized + 'static {
 
     /// Every derived equation, with its kind, as text and LaTeX.
     fn equations() -> &'static [Equation];
+
+    /// The state of the nonlinear `rhs` by name (`NONLINEAR_STATE_NAMES`), empty when
+    /// the model does not emit it.
+    fn nonlinear_state_names() -> &'static [&'static str] {
+        &[]
+    }
 }

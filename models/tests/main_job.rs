@@ -244,3 +244,39 @@ fn a_custom_sweep_prints_csv_or_json_and_writes_where_asked() {
     assert_eq!(csv.lines().count(), 13);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `wheelset model NAME ..`: the generic command line on a shipped model.
+#[test]
+fn the_main_job_is_the_generic_command_line_on_the_shipped_models() {
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_wheelset"))
+            .args(args)
+            .output()
+            .expect("the main job runs");
+        (
+            out.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    use kane::LinearModel;
+    let (code, out, err) = run(&["model", "wagon", "--json", "critical-speed", "--hi", "60"]);
+    assert_eq!(code, 0, "{err}");
+    let j: Value = serde_json::from_str(&out).unwrap();
+    let want = models::Wagon::freight()
+        .critical_speed(1.0, 60.0)
+        .unwrap()
+        .speed;
+    let got = j["critical_speed"].as_f64().unwrap();
+    assert!((got - want).abs() < 1e-12 * want, "{got} vs {want}");
+    let (code, out, _) = run(&["model", "bogie", "parameters"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("k_sy"), "{out}");
+    // The linear-only models refuse the nonlinear subcommands; unknown models are refused.
+    let (code, _, err) = run(&["model", "wagon", "simulate", "--speed", "10"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("run_nonlinear"), "{err}");
+    let (code, _, err) = run(&["model", "tram", "parameters"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown model `tram`"), "{err}");
+}

@@ -12,6 +12,18 @@
 //!                                   windows, the critical speed (certified)
 //!   sweep NAME=LO:HI[:N] [--lo] [--hi]  the critical speed against a parameter
 //!   root-locus [--lo] [--hi] [--points N]  every eigenvalue at N speeds (CSV or JSON)
+//!   simulate --speed V [--time T] [--every DT] [--start NAME=VALUE]..
+//!                                   the nonlinear equations from a perturbed state
+//!   bifurcation --section U --amplitude Y --clearance D [--lo] [--hi] [--bound B]
+//!                                   Hopf point, hunting branch, folds, nonlinear
+//!                                   critical speed
+//! ```
+//!
+//! `simulate` and `bifurcation` are there for models that emit `jacobian`, run with
+//! [`run_nonlinear`]:
+//!
+//! ```text
+//! fn main() -> std::process::ExitCode { kane::cli::run_nonlinear(Bogie::paper()) }
 //! ```
 //!
 //! A parameter file is a JSON object or a TOML table of values by parameter name: a
@@ -20,10 +32,12 @@
 //! or a malformed file is refused with the parameter and its position in the file
 //! named, exit code 2, before anything is computed. Exit code 1: an analysis failed (its message is printed).
 
+mod nonlinear;
 mod params;
 
 use crate::{EquationKind, LinearModel, ModelInfo, Parameter};
 use clap::{Parser, Subcommand};
+use kane_core::analysis::periodic::Flow;
 use serde_json::{Value, json};
 use std::ffi::OsString;
 use std::io::Write;
@@ -93,6 +107,50 @@ enum Command {
         #[arg(long, default_value_t = 100)]
         points: usize,
     },
+    /// The nonlinear equations integrated from the centred state with perturbations
+    /// (`--start y=0.005`), sampled every `--every` s: CSV of the state, or with
+    /// `--json` the peaks and the final state. Models run with `run_nonlinear`.
+    Simulate {
+        /// The speed parameter's value.
+        #[arg(long)]
+        speed: f64,
+        /// The time span, in s.
+        #[arg(long, default_value_t = 10.0)]
+        time: f64,
+        /// The sampling interval, in s.
+        #[arg(long, default_value_t = 0.01)]
+        every: f64,
+        /// A nonzero initial state entry `NAME=VALUE` (repeatable).
+        #[arg(long = "start", value_name = "NAME=VALUE")]
+        start: Vec<String>,
+        /// The integrator's relative tolerance.
+        #[arg(long, default_value_t = 1e-8)]
+        rtol: f64,
+    },
+    /// The Hopf point of the nonlinear equations, the branch of hunting orbits from
+    /// it, its folds and the nonlinear critical speed (the lowest speed with a stable
+    /// orbit). Models run with `run_nonlinear`.
+    Bifurcation {
+        /// The state entry whose zero crossing is the orbits' section (a lateral
+        /// velocity).
+        #[arg(long)]
+        section: String,
+        /// The state entry whose largest `|value|` is the amplitude.
+        #[arg(long)]
+        amplitude: String,
+        /// The flange clearance (orbits beyond it touch the flange).
+        #[arg(long)]
+        clearance: f64,
+        /// The continuation stops past this amplitude [default: 1.3 x clearance].
+        #[arg(long)]
+        bound: Option<f64>,
+        /// Lower end of the speed range.
+        #[arg(long, default_value_t = 1.0)]
+        lo: f64,
+        /// Upper end of the speed range.
+        #[arg(long, default_value_t = 300.0)]
+        hi: f64,
+    },
     /// The critical speed against one parameter, `NAME=LO:HI[:N]` (N = 11 by default).
     Sweep {
         /// `NAME=LO:HI[:N]`.
@@ -123,6 +181,56 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
+    run_impl(model, args, out, err, &|_| None)
+}
+
+/// Run the command line, with `simulate` and `bifurcation`, on the process's
+/// arguments, for a model that emits `jacobian`.
+pub fn run_nonlinear<M>(model: M) -> ExitCode
+where
+    M: LinearModel + ModelInfo + Flow + Clone,
+{
+    let (mut out, mut err) = (std::io::stdout(), std::io::stderr());
+    ExitCode::from(run_nonlinear_with(
+        model,
+        std::env::args_os(),
+        &mut out,
+        &mut err,
+    ))
+}
+
+/// [`run_nonlinear`] on given arguments and streams; returns the exit code.
+pub fn run_nonlinear_with<M, I, T>(
+    model: M,
+    args: I,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> u8
+where
+    M: LinearModel + ModelInfo + Flow + Clone,
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    run_impl(model, args, out, err, &|m: &M| {
+        Some(Box::new(nonlinear::With(m.clone())) as Box<dyn nonlinear::Nonlinear>)
+    })
+}
+
+/// The nonlinear subcommands of a model, when it has them.
+type MakeNonlinear<'a, M> = &'a dyn Fn(&M) -> Option<Box<dyn nonlinear::Nonlinear>>;
+
+fn run_impl<M, I, T>(
+    model: M,
+    args: I,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+    nl: MakeNonlinear<'_, M>,
+) -> u8
+where
+    M: LinearModel + ModelInfo + Clone,
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {
@@ -140,7 +248,8 @@ where
         let _ = writeln!(err, "{}: {e}", M::NAME);
         return 2;
     }
-    match command(&m, &cli) {
+    let nonlinear = nl(&m);
+    match command(&m, &cli, nonlinear.as_deref()) {
         Ok(text) => {
             let _ = write!(out, "{text}");
             0
@@ -156,7 +265,7 @@ where
     }
 }
 
-enum Failure {
+pub(crate) enum Failure {
     Refused(String),
     Analysis(String),
 }
@@ -206,10 +315,56 @@ fn analysis(e: impl std::fmt::Display) -> Failure {
     Failure::Analysis(e.to_string())
 }
 
-fn command<M: LinearModel + ModelInfo + Clone>(m: &M, cli: &Cli) -> Result<String, Failure> {
+fn command<M: LinearModel + ModelInfo + Clone>(
+    m: &M,
+    cli: &Cli,
+    nl: Option<&dyn nonlinear::Nonlinear>,
+) -> Result<String, Failure> {
     let mut s = String::new();
     let json = cli.json;
+    let needs_nonlinear = |what: &str| {
+        Failure::Refused(format!(
+            "`{what}` needs the nonlinear equations: emit `jacobian` in the model and run it \
+             with `kane::cli::run_nonlinear`"
+        ))
+    };
     match &cli.command {
+        Command::Simulate {
+            speed,
+            time,
+            every,
+            start,
+            rtol,
+        } => {
+            let nl = nl.ok_or_else(|| needs_nonlinear("simulate"))?;
+            let a = nonlinear::Simulate {
+                speed: *speed,
+                time: *time,
+                every: *every,
+                start,
+                rtol: *rtol,
+            };
+            s = nl.simulate(&a, json)?;
+        }
+        Command::Bifurcation {
+            section,
+            amplitude,
+            clearance,
+            bound,
+            lo,
+            hi,
+        } => {
+            let nl = nl.ok_or_else(|| needs_nonlinear("bifurcation"))?;
+            let a = nonlinear::Bifurcation {
+                section,
+                amplitude,
+                clearance: *clearance,
+                bound: *bound,
+                lo: *lo,
+                hi: *hi,
+            };
+            s = nl.bifurcation(&a, json)?;
+        }
         Command::Parameters => {
             let rows: Vec<Value> = M::parameters()
                 .iter()
@@ -415,7 +570,7 @@ fn command<M: LinearModel + ModelInfo + Clone>(m: &M, cli: &Cli) -> Result<Strin
     Ok(s)
 }
 
-fn pretty(v: &Value) -> String {
+pub(crate) fn pretty(v: &Value) -> String {
     let mut s =
         serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');

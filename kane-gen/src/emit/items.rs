@@ -172,6 +172,15 @@ pub fn model(p: Parts<'_>) -> TokenStream {
         }
         _ => quote!(),
     };
+    let nonlinear_info = if p.nonlinear_state_names.is_some() {
+        quote! {
+            fn nonlinear_state_names() -> &'static [&'static str] {
+                &Self::NONLINEAR_STATE_NAMES
+            }
+        }
+    } else {
+        quote!()
+    };
     let name_text = name.to_string();
     let default_impl = defaults(low);
     let serde_impl = serde_items(low);
@@ -184,6 +193,7 @@ pub fn model(p: Parts<'_>) -> TokenStream {
             fn equations() -> &'static [::kane::Equation] {
                 &Self::EQUATIONS
             }
+            #nonlinear_info
         }
     };
     quote! {

@@ -14,6 +14,8 @@
 //! wheelset [--json] [--out DIR] [--points N] [--no-figures] [--skip-nonlinear]
 //! wheelset --sweep NAME=LO:HI[:N] [--json] [--out DIR]        one wheelset sweep
 //! wheelset --bogie-sweep NAME=LO:HI[:N] [--json] [--out DIR]  one bogie sweep
+//! wheelset model NAME ARGS..   kane::cli on a shipped model (wheelset, bogie, wagon,
+//!                              vehicle, bicycle), e.g. `model bogie bifurcation ..`
 //! ```
 //!
 //! Exit codes: 0 done; 2 arguments refused (nothing computed or written); 1 a file
@@ -157,7 +159,38 @@ fn refuse(e: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// `wheelset model NAME ARGS..`: the generic command line of `kane::cli` on one of the
+/// shipped models (with `simulate` and `bifurcation` for those that emit `jacobian`).
+fn shipped_model(name: &str, rest: Vec<std::ffi::OsString>) -> ExitCode {
+    let mut args = vec![std::ffi::OsString::from(format!("wheelset model {name}"))];
+    args.extend(rest);
+    let (mut out, mut err) = (std::io::stdout(), std::io::stderr());
+    let code = match name {
+        "wheelset" => kane::cli::run_nonlinear_with(Wheelset::paper(), args, &mut out, &mut err),
+        "bogie" => kane::cli::run_nonlinear_with(Bogie::paper(), args, &mut out, &mut err),
+        "wagon" => kane::cli::run_with(models::Wagon::freight(), args, &mut out, &mut err),
+        "vehicle" => kane::cli::run_with(models::Vehicle::paper(), args, &mut out, &mut err),
+        "bicycle" => kane::cli::run_with(Bicycle::benchmark(), args, &mut out, &mut err),
+        other => {
+            eprintln!(
+                "unknown model `{other}`: the shipped models are wheelset, bogie, wagon, \
+                 vehicle and bicycle"
+            );
+            2
+        }
+    };
+    ExitCode::from(code)
+}
+
 fn main() -> ExitCode {
+    let mut raw: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    if raw.get(1).is_some_and(|a| a == "model") {
+        let Some(name) = raw.get(2).map(|n| n.to_string_lossy().into_owned()) else {
+            eprintln!("`model` needs a model: wheelset, bogie, wagon, vehicle or bicycle");
+            return ExitCode::from(2);
+        };
+        return shipped_model(&name, raw.split_off(3));
+    }
     let args = match Args::try_parse() {
         Ok(a) => a,
         Err(e) => {
