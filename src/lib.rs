@@ -16,6 +16,8 @@ mod model_info;
 mod parameter;
 #[cfg(feature = "serde")]
 pub mod params;
+#[cfg(feature = "cli")]
+pub mod plot;
 #[cfg(feature = "serde")]
 pub use serde;
 

@@ -240,3 +240,48 @@ fn a_root_locus_is_every_eigenvalue_at_each_speed() {
     let (code, _, _) = run(&["root-locus", "--points", "1"]);
     assert_eq!(code, 2);
 }
+
+#[test]
+fn out_writes_the_csv_and_a_figure_and_long_sweeps_report_progress() {
+    let dir = std::env::temp_dir().join(format!("kane-cli-out-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = run(&["--out", d, "sweep", "l=2:3.5:20", "--hi", "60"]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(dir.join("sweep_l.csv")).unwrap();
+    assert_eq!(csv, out, "the file is what was printed");
+    let svg = std::fs::read_to_string(dir.join("sweep_l.svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("critical speed"),
+        "{svg:.200}"
+    );
+    // Progress: every tenth of the 20 points, on stderr.
+    let ticks: Vec<&str> = err.lines().filter(|l| l.starts_with("sweep l:")).collect();
+    assert_eq!(ticks.len(), 10, "{err}");
+    assert_eq!(ticks[9], "sweep l: 20/20");
+    assert!(
+        err.contains("wrote ") && err.contains("sweep_l.svg"),
+        "{err}"
+    );
+    let (code, out, err) = run(&[
+        "--out",
+        d,
+        "--json",
+        "root-locus",
+        "--lo",
+        "1",
+        "--hi",
+        "60",
+        "--points",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str::<Value>(&out).expect("stdout stays JSON");
+    let csv = std::fs::read_to_string(dir.join("root_locus.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 4 * Wagon::STATE_NAMES.len());
+    assert!(dir.join("root_locus.svg").exists());
+    // A short sweep prints no progress.
+    let (_, _, err) = run(&["sweep", "l=2:3:3", "--hi", "60"]);
+    assert!(!err.contains("sweep l:"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

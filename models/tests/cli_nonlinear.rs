@@ -61,6 +61,34 @@ fn simulate_is_the_integrator_on_the_generated_equations() {
     )
     .unwrap();
     let iy = names.iter().position(|n| *n == "y").unwrap();
+    // With --out, the same CSV and one panel per state.
+    let dir = std::env::temp_dir().join(format!("kane-cli-sim-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let (code, again, err) = run(&[
+        "--out",
+        dir.to_str().unwrap(),
+        "simulate",
+        "--speed",
+        "30",
+        "--time",
+        "1",
+        "--every",
+        "0.25",
+        "--start",
+        "y=0.002",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(again, out);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("simulate.csv")).unwrap(),
+        out
+    );
+    assert!(
+        std::fs::read_to_string(dir.join("simulate.svg"))
+            .unwrap()
+            .starts_with("<svg")
+    );
+    std::fs::remove_dir_all(&dir).ok();
     assert!((y[4] - end.x[iy]).abs() < 1e-9, "{} vs {}", y[4], end.x[iy]);
 }
 

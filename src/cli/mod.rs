@@ -57,6 +57,10 @@ struct Cli {
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
+    /// Also write the CSV and an SVG figure of `sweep`, `root-locus`, `simulate` and
+    /// `bifurcation` into this folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
@@ -249,10 +253,25 @@ where
         return 2;
     }
     let nonlinear = nl(&m);
-    match command(&m, &cli, nonlinear.as_deref()) {
+    let mut files = Files::default();
+    match command(&m, &cli, nonlinear.as_deref(), &mut files, err) {
         Ok(text) => {
             let _ = write!(out, "{text}");
-            0
+            match (&cli.out, files.0.is_empty()) {
+                (Some(dir), false) => match files.write(dir) {
+                    Ok(paths) => {
+                        for p in paths {
+                            let _ = writeln!(err, "wrote {}", p.display());
+                        }
+                        0
+                    }
+                    Err(e) => {
+                        let _ = writeln!(err, "{}: {e}", M::NAME);
+                        1
+                    }
+                },
+                _ => 0,
+            }
         }
         Err(Failure::Refused(e)) => {
             let _ = writeln!(err, "{}: {e}", M::NAME);
@@ -262,6 +281,40 @@ where
             let _ = writeln!(err, "{}: {e}", M::NAME);
             1
         }
+    }
+}
+
+/// The CSV and SVG files a command produced, by file name, for `--out DIR`.
+#[derive(Default)]
+pub(crate) struct Files(pub(crate) Vec<(String, String)>);
+
+impl Files {
+    /// A CSV and its figure (`panels` stacked in one column), as `stem.csv` and
+    /// `stem.svg`; a figure that cannot be drawn is left out with its reason.
+    pub(crate) fn add(&mut self, stem: &str, csv: String, panels: &[crate::plot::Panel]) {
+        self.0.push((format!("{stem}.csv"), csv));
+        let height = 360 * u32::try_from(panels.len().max(1)).unwrap_or(1);
+        match crate::plot::svg(panels, panels.len().max(1), 1, (900, height)) {
+            Ok(svg) => self.0.push((format!("{stem}.svg"), svg)),
+            Err(e) => self.0.push((format!("{stem}.svg.txt"), e.to_string())),
+        }
+    }
+
+    /// Write every file into `dir` (each to a temporary name, then renamed: no file is
+    /// left half written).
+    fn write(&self, dir: &std::path::Path) -> Result<Vec<PathBuf>, String> {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let mut out = Vec::new();
+        for (name, text) in &self.0 {
+            let path = dir.join(name);
+            let tmp = dir.join(format!(".{name}.tmp"));
+            std::fs::write(&tmp, text)
+                .and_then(|()| std::fs::rename(&tmp, &path))
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            out.push(path);
+        }
+        Ok(out)
     }
 }
 
@@ -319,6 +372,8 @@ fn command<M: LinearModel + ModelInfo + Clone>(
     m: &M,
     cli: &Cli,
     nl: Option<&dyn nonlinear::Nonlinear>,
+    files: &mut Files,
+    progress: &mut dyn Write,
 ) -> Result<String, Failure> {
     let mut s = String::new();
     let json = cli.json;
@@ -338,13 +393,14 @@ fn command<M: LinearModel + ModelInfo + Clone>(
         } => {
             let nl = nl.ok_or_else(|| needs_nonlinear("simulate"))?;
             let a = nonlinear::Simulate {
+                files: cli.out.is_some(),
                 speed: *speed,
                 time: *time,
                 every: *every,
                 start,
                 rtol: *rtol,
             };
-            s = nl.simulate(&a, json)?;
+            s = nl.simulate(&a, json, files)?;
         }
         Command::Bifurcation {
             section,
@@ -356,6 +412,7 @@ fn command<M: LinearModel + ModelInfo + Clone>(
         } => {
             let nl = nl.ok_or_else(|| needs_nonlinear("bifurcation"))?;
             let a = nonlinear::Bifurcation {
+                files: cli.out.is_some(),
                 section,
                 amplitude,
                 clearance: *clearance,
@@ -363,7 +420,7 @@ fn command<M: LinearModel + ModelInfo + Clone>(
                 lo: *lo,
                 hi: *hi,
             };
-            s = nl.bifurcation(&a, json)?;
+            s = nl.bifurcation(&a, json, files)?;
         }
         Command::Parameters => {
             let rows: Vec<Value> = M::parameters()
@@ -502,6 +559,45 @@ fn command<M: LinearModel + ModelInfo + Clone>(
                 let modes = m.modes(v).map_err(analysis)?;
                 rows.push((v, modes));
             }
+            let mut csv = String::from("speed,re,im\n");
+            for (v, ms) in &rows {
+                for md in ms {
+                    csv += &format!("{v},{},{}\n", md.eigenvalue.re, md.eigenvalue.im);
+                }
+            }
+            if cli.out.is_some() {
+                let dots =
+                    |f: &dyn Fn(&kane_core::analysis::Mode) -> f64| -> Vec<(f64, Option<f64>)> {
+                        rows.iter()
+                            .flat_map(|(v, ms)| ms.iter().map(move |md| (*v, Some(f(md)))))
+                            .collect()
+                    };
+                let panel = |title: &str, y: &str, pts, zero| crate::plot::Panel {
+                    title: format!("{}: {title}", M::NAME),
+                    x_label: "speed".into(),
+                    y_label: y.into(),
+                    series: vec![crate::plot::Series {
+                        name: "eigenvalues".into(),
+                        points: pts,
+                        dots: true,
+                    }],
+                    zero_line: zero,
+                    ..crate::plot::Panel::default()
+                };
+                files.add(
+                    "root_locus",
+                    csv.clone(),
+                    &[
+                        panel("real parts", "Re [1/s]", dots(&|md| md.eigenvalue.re), true),
+                        panel(
+                            "frequencies",
+                            "Im / 2 pi [Hz]",
+                            dots(&|md| md.eigenvalue.im / (2.0 * std::f64::consts::PI)),
+                            false,
+                        ),
+                    ],
+                );
+            }
             if json {
                 let v: Vec<Value> = rows
                     .iter()
@@ -509,12 +605,7 @@ fn command<M: LinearModel + ModelInfo + Clone>(
                     .collect();
                 s = pretty(&Value::Array(v));
             } else {
-                s += "speed,re,im\n";
-                for (v, ms) in &rows {
-                    for md in ms {
-                        s += &format!("{v},{},{}\n", md.eigenvalue.re, md.eigenvalue.im);
-                    }
-                }
+                s = csv;
             }
         }
         Command::Sweep { spec, lo, hi } => {
@@ -540,12 +631,45 @@ fn command<M: LinearModel + ModelInfo + Clone>(
                 )));
             }
             let mut rows = Vec::with_capacity(n);
+            // Progress on stderr, every tenth of a sweep of 20 points or more.
+            let tick = if n >= 20 { n.div_ceil(10) } else { usize::MAX };
             for k in 0..n {
                 let x = a + (b - a) * k as f64 / (n - 1) as f64;
                 let mut mm = m.clone();
                 (p.set)(&mut mm, x);
                 let c = mm.critical_speed(*lo, *hi);
                 rows.push((x, c.map(|c| c.speed).map_err(|e| e.to_string())));
+                if (k + 1) % tick == 0 || (k + 1 == n && tick != usize::MAX) {
+                    let _ = writeln!(progress, "sweep {}: {}/{n}", p.name, k + 1);
+                }
+            }
+            let mut csv = format!("{},critical_speed,status\n", p.name);
+            for (x, c) in &rows {
+                csv += &match c {
+                    Ok(v) => format!("{x},{v},\n"),
+                    Err(e) => format!("{x},,{}\n", e.replace(',', ";")),
+                };
+            }
+            if cli.out.is_some() {
+                let unit = p.unit.map(|u| format!(" [{u}]")).unwrap_or_default();
+                files.add(
+                    &format!("sweep_{}", p.name),
+                    csv.clone(),
+                    &[crate::plot::Panel {
+                        title: format!("{}: critical speed against {}", M::NAME, p.name),
+                        x_label: format!("{}{unit}", p.name),
+                        y_label: "critical speed".into(),
+                        series: vec![crate::plot::Series {
+                            name: "critical speed".into(),
+                            points: rows
+                                .iter()
+                                .map(|(x, c)| (*x, c.as_ref().ok().copied()))
+                                .collect(),
+                            dots: false,
+                        }],
+                        ..crate::plot::Panel::default()
+                    }],
+                );
             }
             if json {
                 let v: Vec<Value> = rows
@@ -557,13 +681,7 @@ fn command<M: LinearModel + ModelInfo + Clone>(
                     .collect();
                 s = pretty(&json!({"parameter": p.name, "unit": p.unit, "points": v}));
             } else {
-                s += &format!("{},critical_speed,status\n", p.name);
-                for (x, c) in &rows {
-                    s += &match c {
-                        Ok(v) => format!("{x},{v},\n"),
-                        Err(e) => format!("{x},,{}\n", e.replace(',', ";")),
-                    };
-                }
+                s = csv;
             }
         }
     }

@@ -4,8 +4,9 @@
 //! hunting orbits, its folds and the nonlinear critical speed, by
 //! [`crate::hunting`]).
 
-use super::Failure;
+use super::{Failure, Files};
 use crate::hunting::{HuntingSetup, hunting};
+use crate::plot::{Panel, Series};
 use crate::{LinearModel, ModelInfo};
 use kane_core::analysis::DVector;
 use kane_core::analysis::ode::{Control, Observation, OdeOptions, integrate};
@@ -14,6 +15,7 @@ use serde_json::{Value, json};
 
 /// The arguments of `simulate`.
 pub struct Simulate<'a> {
+    pub files: bool,
     pub speed: f64,
     pub time: f64,
     pub every: f64,
@@ -23,6 +25,7 @@ pub struct Simulate<'a> {
 
 /// The arguments of `bifurcation`.
 pub struct Bifurcation<'a> {
+    pub files: bool,
     pub section: &'a str,
     pub amplitude: &'a str,
     pub clearance: f64,
@@ -33,10 +36,15 @@ pub struct Bifurcation<'a> {
 
 /// The two subcommands on one model.
 pub trait Nonlinear {
-    /// `simulate`.
-    fn simulate(&self, a: &Simulate<'_>, json: bool) -> Result<String, Failure>;
+    /// `simulate` (its CSV and figure into `files` when `a.files` is set).
+    fn simulate(&self, a: &Simulate<'_>, json: bool, files: &mut Files) -> Result<String, Failure>;
     /// `bifurcation`.
-    fn bifurcation(&self, a: &Bifurcation<'_>, json: bool) -> Result<String, Failure>;
+    fn bifurcation(
+        &self,
+        a: &Bifurcation<'_>,
+        json: bool,
+        files: &mut Files,
+    ) -> Result<String, Failure>;
 }
 
 /// A model whose nonlinear equations the command line may use.
@@ -52,7 +60,7 @@ fn index(names: &[&str], n: &str) -> Result<usize, Failure> {
 }
 
 impl<M: Flow + LinearModel + ModelInfo + Clone> Nonlinear for With<M> {
-    fn simulate(&self, a: &Simulate<'_>, json: bool) -> Result<String, Failure> {
+    fn simulate(&self, a: &Simulate<'_>, json: bool, files: &mut Files) -> Result<String, Failure> {
         let names = M::nonlinear_state_names();
         let ok = a.speed.is_finite()
             && a.speed > 0.0
@@ -122,6 +130,29 @@ impl<M: Flow + LinearModel + ModelInfo + Clone> Nonlinear for With<M> {
             },
         )
         .map_err(|e| Failure::Analysis(e.to_string()))?;
+        let mut csv = format!("t,{}\n", names.join(","));
+        for (t, x) in &samples {
+            let row: Vec<String> = x.iter().map(|v| v.to_string()).collect();
+            csv += &format!("{t},{}\n", row.join(","));
+        }
+        if a.files {
+            let panels: Vec<Panel> = names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| Panel {
+                    title: format!("{} at {speed}: {n}", M::NAME),
+                    x_label: "t [s]".into(),
+                    y_label: (*n).to_string(),
+                    series: vec![Series {
+                        name: (*n).to_string(),
+                        points: samples.iter().map(|(t, x)| (*t, Some(x[i]))).collect(),
+                        dots: false,
+                    }],
+                    ..Panel::default()
+                })
+                .collect();
+            files.add("simulate", csv.clone(), &panels);
+        }
         if json {
             let named = |v: &DVector<f64>| -> Value {
                 Value::Object(
@@ -141,15 +172,15 @@ impl<M: Flow + LinearModel + ModelInfo + Clone> Nonlinear for With<M> {
                 "steps": out.steps,
             })));
         }
-        let mut s = format!("t,{}\n", names.join(","));
-        for (t, x) in &samples {
-            let row: Vec<String> = x.iter().map(|v| v.to_string()).collect();
-            s += &format!("{t},{}\n", row.join(","));
-        }
-        Ok(s)
+        Ok(csv)
     }
 
-    fn bifurcation(&self, a: &Bifurcation<'_>, json: bool) -> Result<String, Failure> {
+    fn bifurcation(
+        &self,
+        a: &Bifurcation<'_>,
+        json: bool,
+        files: &mut Files,
+    ) -> Result<String, Failure> {
         let names = M::nonlinear_state_names();
         index(names, a.section)?;
         let amp = index(names, a.amplitude)?;
@@ -189,6 +220,41 @@ impl<M: Flow + LinearModel + ModelInfo + Clone> Nonlinear for With<M> {
                 )
             })
             .collect();
+        let mut csv = String::from("speed,amplitude,frequency_hz,stable\n");
+        for p in &points {
+            csv += &format!("{},{},{},{}\n", p.0, p.1, p.2, p.3);
+        }
+        if a.files {
+            let part = |stable: bool| Series {
+                name: if stable {
+                    "stable orbits"
+                } else {
+                    "unstable orbits"
+                }
+                .into(),
+                points: points
+                    .iter()
+                    .map(|p| (p.0, (p.3 == stable).then_some(p.1)))
+                    .collect(),
+                dots: true,
+            };
+            let mut marks = vec![("Hopf".to_string(), h.hopf.p)];
+            if let Some(v) = h.nonlinear_critical() {
+                marks.push(("nonlinear critical".to_string(), v));
+            }
+            files.add(
+                "bifurcation",
+                csv.clone(),
+                &[Panel {
+                    title: format!("{}: hunting orbits", M::NAME),
+                    x_label: "speed".into(),
+                    y_label: format!("largest |{}|", a.amplitude),
+                    series: vec![part(true), part(false)],
+                    marks,
+                    ..Panel::default()
+                }],
+            );
+        }
         let kind = format!("{:?}", h.kind()).to_lowercase();
         let hopf_hz = h.hopf.omega / (2.0 * std::f64::consts::PI);
         if json {
@@ -220,9 +286,7 @@ impl<M: Flow + LinearModel + ModelInfo + Clone> Nonlinear for With<M> {
             h.nonlinear_critical()
                 .map_or_else(|| "none in the range".to_string(), |v| format!("{v:.4}")),
         );
-        for p in &points {
-            s += &format!("{},{},{},{}\n", p.0, p.1, p.2, p.3);
-        }
+        s += csv.split_once('\n').map_or("", |(_, rows)| rows);
         Ok(s)
     }
 }
