@@ -215,3 +215,60 @@ fn included_twice_the_function_is_one() {
             .all(|v| v.is_finite())
     );
 }
+
+/// A contact law with two outputs in one Rust function (a force and a moment, say):
+/// `(k x + k3 x^3, c v)`, and the tuples of its partial derivatives.
+pub mod pair {
+    /// The two outputs.
+    pub fn law(x: f64, v: f64) -> (f64, f64) {
+        (50.0 * x + 2.0e4 * x * x * x, 0.8 * v)
+    }
+
+    /// Their derivatives in `x`.
+    pub fn law_dx(x: f64, _v: f64) -> (f64, f64) {
+        (50.0 + 6.0e4 * x * x, 0.0)
+    }
+
+    /// Their derivatives in `v`.
+    pub fn law_dv(_x: f64, _v: f64) -> (f64, f64) {
+        (0.0, 0.8)
+    }
+}
+
+kane::model! {
+    /// A cart whose spring and damper are one tuple-valued `extern fn`.
+    pub model PairCart {
+        parameters { m: "kg" }
+        coordinates { q: "m" }
+        speeds { u: "m/s" }
+        extern fn law(x: f64, v: f64) -> (f64, f64) = crate::pair::law
+            where d(x) = crate::pair::law_dx, d(v) = crate::pair::law_dv;
+        rate(q) = u;
+        point P = O + q*N.x;
+        vel(P) = u*N.x;
+        particle cart { point: P, mass: m }
+        // Through the origin: the engine cannot know a Rust function's value at rest.
+        force(P) = -(law(q, u).0 - law(0, 0).0 + law(q, u).1 - law(0, 0).1)*N.x;
+        small { states: 1 [q, u] }
+        emit { state_matrix, nonlinear, jacobian }
+    }
+}
+
+#[test]
+fn a_tuple_valued_law_is_called_and_linearised_component_by_component() {
+    let p = PairCart { m: 2.0 };
+    // Linear: K = 50 (d law.0 / dx at rest), C = 0.8 (d law.1 / dv).
+    let a = p.state_matrix(0.0).unwrap();
+    assert!((a[(1, 0)] + 50.0 / 2.0).abs() < 1e-12, "{a}");
+    assert!((a[(1, 1)] + 0.8 / 2.0).abs() < 1e-12, "{a}");
+    // Nonlinear: the law as written.
+    let x = SVector::<f64, 2>::new(0.03, -0.2);
+    let f = p.rhs(0.0, 0.0, &x).unwrap();
+    let (f0, f1) = pair::law(0.03, -0.2);
+    assert!((f[1] + (f0 + f1) / 2.0).abs() < 1e-12, "{f}");
+    // The Jacobian through the derivative tuples.
+    let j = p.jacobian(0.0, 0.0, &x).unwrap();
+    let (d0, _) = pair::law_dx(0.03, -0.2);
+    assert!((j[(1, 0)] + d0 / 2.0).abs() < 1e-12, "{j}");
+    assert!((j[(1, 1)] + 0.8 / 2.0).abs() < 1e-12, "{j}");
+}

@@ -143,8 +143,12 @@
 //! `eps` on a linear law `F` is `(1 + nonlinear_only(eps - 1))*F`.
 //!
 //! `extern fn name(x, y) = path where d(x) = path_x, d(y) = path_y;` declares a Rust
-//! function `fn(f64, ..) -> f64` (`x: f64` and `-> f64` may be written; anything else
-//! is an error: a law with several outputs is one function per output). Without
+//! function `fn(f64, ..) -> f64` (`x: f64` and `-> f64` may be written). A law with
+//! several outputs returns a tuple, `extern fn creep(a, b) -> (f64, f64, f64) = path
+//! where d(a) = path_a, ..;`: expressions take its components as `creep(..).0`,
+//! `creep(..).1`, .. (the bare call is an error saying so), the generated code calls
+//! the path and takes the field, and each `d(arg)` function returns the tuple of the
+//! components' derivatives in that argument. Without
 //! `= path` the generated code calls `name` as it resolves where the model is declared.
 //! Each `d(arg)` names the partial derivative in that argument: an `extern fn` declared
 //! before (then its own derivatives are known too) or a Rust path (a function of the

@@ -107,6 +107,10 @@ pub struct ExternFnDecl {
     /// `d(arg) = f`: the partial derivative in `arg`, a declared `extern fn` or a
     /// Rust path (then declared as a function of the same arguments).
     pub partials: Vec<(Ident, syn::Path)>,
+    /// The number of values it returns: 1 for `-> f64` (or nothing), `n` for a tuple
+    /// `-> (f64, .., f64)` of `n`, whose components expressions take as `law(..).k`
+    /// (and each `d(arg)` function returns the tuple of their derivatives).
+    pub outputs: usize,
 }
 
 /// A statement of the model block.

@@ -156,7 +156,10 @@ impl Scope {
             Expr::Group(g) => self.eval(&g.expr),
             Expr::Lit(l) => self.literal(&l.lit).map(Value::Scalar),
             Expr::Path(_) => self.name(e),
-            Expr::Field(f) => self.unit_vector(f),
+            Expr::Field(f) => match &*f.base {
+                Expr::Call(c) => self.component(c, f),
+                _ => self.unit_vector(f),
+            },
             Expr::Unary(u) => match u.op {
                 UnOp::Neg(_) => {
                     let v = self.eval(&u.expr)?;
@@ -219,6 +222,41 @@ impl Scope {
                 ),
             )),
         }
+    }
+
+    /// `law(..).k`: component `k` of an `extern fn` that returns a tuple.
+    fn component(&mut self, c: &syn::ExprCall, f: &syn::ExprField) -> Lowering<Value> {
+        let Some(name) = ident(&c.func) else {
+            return Err(err(&c.func, "expected a function name"));
+        };
+        let n = (0..)
+            .take_while(|k| self.cx.function(&format!("{name}.{k}")).is_some())
+            .count();
+        if n == 0 {
+            return Err(err(
+                f,
+                format!(
+                    "`{name}(..)` is one value: `.{}` takes a component of an `extern fn` that \
+                     returns a tuple",
+                    text(&f.member)
+                ),
+            ));
+        }
+        let k = match &f.member {
+            syn::Member::Unnamed(i) if (i.index as usize) < n => i.index as usize,
+            _ => {
+                return Err(err(
+                    &f.member,
+                    format!(
+                        "`{name}` returns {n} values: take one of `.0` to `.{}`",
+                        n - 1
+                    ),
+                ));
+            }
+        };
+        let args: Vec<&Expr> = c.args.iter().collect();
+        let whole = Expr::Field(f.clone());
+        self.call(&format!("{name}.{k}"), name, &args, &whole)
     }
 
     /// `F.x`: a unit vector of a frame.
@@ -406,6 +444,18 @@ impl Scope {
                 .call(f, &xs)
                 .map(Value::Scalar)
                 .map_err(|e| core(whole, e));
+        }
+        if self.cx.function(&format!("{name}.0")).is_some() {
+            let n = (0..)
+                .take_while(|k| self.cx.function(&format!("{name}.{k}")).is_some())
+                .count();
+            return Err(err(
+                whole,
+                format!(
+                    "`{name}` returns {n} values: take one, `{name}(..).0` to `{name}(..).{}`",
+                    n - 1
+                ),
+            ));
         }
         let mut known: Vec<String> = VectorFn::ALL.iter().map(|f| f.0.to_string()).collect();
         known.extend(

@@ -46,6 +46,9 @@ pub struct Sites {
     /// The tokens are the load's value as written (this model's), or none for an
     /// included load (then the model's name is the place).
     pub loads: Vec<(Option<proc_macro2::TokenStream>, Vec<kane_core::Id>)>,
+    /// This model's scalar and vector `let`s: their values as written and their
+    /// expressions (a kink inside one is placed on its call there).
+    pub lets: Vec<(proc_macro2::TokenStream, Vec<kane_core::Id>)>,
 }
 
 /// The stages of the derivation, for messages.
@@ -74,6 +77,7 @@ impl Sites {
             speed: None,
             functions: BTreeMap::new(),
             loads: Vec::new(),
+            lets: Vec::new(),
         }
     }
 
@@ -104,6 +108,14 @@ impl Sites {
         expr: &str,
         msg: &str,
     ) -> Option<syn::Error> {
+        // A call written in a `let` that the loads use: on the call there.
+        for (tokens, ids) in &self.lets {
+            if contains_call(cx, ids, expr)
+                && let Some(call) = call_in(tokens, expr)
+            {
+                return Some(syn::Error::new_spanned(call, msg));
+            }
+        }
         for (tokens, ids) in &self.loads {
             let mut seen = std::collections::BTreeSet::new();
             let mut stack: Vec<kane_core::Id> = ids.clone();
@@ -114,7 +126,10 @@ impl Sites {
                 let node = cx.node(id);
                 if matches!(node, kane_core::Node::Call(..)) && cx.to_text_short(id) == expr {
                     return Some(match tokens {
-                        Some(t) => syn::Error::new_spanned(t, msg),
+                        Some(t) => match call_in(t, expr) {
+                            Some(call) => syn::Error::new_spanned(call, msg),
+                            None => syn::Error::new_spanned(t, msg),
+                        },
                         None => syn::Error::new(self.model, msg),
                     });
                 }
@@ -378,4 +393,66 @@ impl Sites {
             why.join("; ")
         )
     }
+}
+
+/// Whether the expressions' graph holds a call printed as `expr`.
+fn contains_call(cx: &kane_core::Context, ids: &[kane_core::Id], expr: &str) -> bool {
+    let mut seen = std::collections::BTreeSet::new();
+    let mut stack: Vec<kane_core::Id> = ids.to_vec();
+    while let Some(id) = stack.pop() {
+        if !seen.insert(id) {
+            continue;
+        }
+        let node = cx.node(id);
+        if matches!(node, kane_core::Node::Call(..)) && cx.to_text_short(id) == expr {
+            return true;
+        }
+        stack.extend(node.children());
+    }
+    false
+}
+
+/// The call written in a load's value that the engine prints as `expr`: a call of
+/// the same function whose text is `expr` (spaces aside), or else the only call of
+/// that function there. `None` when the value has no such call (it came through a
+/// `let`) or more than one with other texts.
+fn call_in(tokens: &proc_macro2::TokenStream, expr: &str) -> Option<syn::Expr> {
+    let name = expr.split('(').next()?.trim();
+    let value: syn::Expr = syn::parse2(tokens.clone()).ok()?;
+    let squash = |t: &str| t.chars().filter(|c| !c.is_whitespace()).collect::<String>();
+    let want = squash(expr);
+    let mut calls: Vec<syn::Expr> = Vec::new();
+    let mut stack = vec![&value];
+    while let Some(e) = stack.pop() {
+        match e {
+            syn::Expr::Call(c) => {
+                if crate::scope::ident(&c.func).is_some_and(|f| f == name) {
+                    calls.push(e.clone());
+                }
+                stack.extend(c.args.iter());
+            }
+            syn::Expr::MethodCall(m) => {
+                if m.method == name {
+                    calls.push(e.clone());
+                }
+                stack.push(&m.receiver);
+                stack.extend(m.args.iter());
+            }
+            syn::Expr::Binary(b) => {
+                stack.push(&b.left);
+                stack.push(&b.right);
+            }
+            syn::Expr::Unary(u) => stack.push(&u.expr),
+            syn::Expr::Paren(p) => stack.push(&p.expr),
+            syn::Expr::Group(g) => stack.push(&g.expr),
+            syn::Expr::Field(f) => stack.push(&f.base),
+            _ => {}
+        }
+    }
+    let text = |e: &syn::Expr| squash(&quote::ToTokens::to_token_stream(e).to_string());
+    calls
+        .iter()
+        .find(|c| text(c) == want)
+        .cloned()
+        .or_else(|| (calls.len() == 1).then(|| calls[0].clone()))
 }

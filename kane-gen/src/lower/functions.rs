@@ -1,7 +1,9 @@
-//! `extern fn`: a user's scalar Rust function declared in the block, entered in the
+//! `extern fn`: a user's Rust function of `f64`s declared in the block, entered in the
 //! context's function table so expressions call it like a built-in, the generated
 //! code calls it by its path, and the engine differentiates (and so linearises) it
-//! through the partial-derivative functions the declaration names.
+//! through the partial-derivative functions the declaration names. A function that
+//! returns a tuple is one table entry per component (`law.0`, `law.1`, ..), each
+//! called in the generated code as the path's result's field.
 
 use super::Lowered;
 use crate::ast::ExternFnDecl;
@@ -20,19 +22,29 @@ pub(crate) struct Extern {
     arity: usize,
     /// The path's tokens, as written (a replayed `$crate` kept as the token it is).
     tokens: TokenStream,
+    /// The number of values the function returns (a tuple when more than one).
+    outputs: usize,
+    /// For the component `k` of a tuple-valued function: `k` (the generated code
+    /// calls the path and takes `.k`).
+    component: Option<usize>,
 }
 
 impl PartialEq for Extern {
     fn eq(&self, o: &Extern) -> bool {
-        self.path == o.path && self.arity == o.arity
+        self.path == o.path && self.arity == o.arity && self.outputs == o.outputs
     }
+}
+
+/// The name of component `k` of a tuple-valued function in the function table.
+pub fn component_name(name: &str, k: usize) -> String {
+    format!("{name}.{k}")
 }
 
 /// The name the generated Rust text calls a function by, replaced by its path's
 /// tokens after lexing ([`Lowered::with_extern_paths`]): a path written with a
 /// replayed `$crate` has no text form that lexes back to it.
 fn placeholder(name: &str) -> String {
-    format!("__kane_extern_{name}")
+    format!("__kane_extern_{}", name.replace('.', "__"))
 }
 
 /// Replace each placeholder identifier by its path.
@@ -69,20 +81,38 @@ impl Lowered {
         let paths: BTreeMap<String, TokenStream> = self
             .externs
             .iter()
-            .map(|(n, e)| (placeholder(n), e.tokens.clone()))
+            .map(|(n, e)| {
+                let tokens = match e.component {
+                    // `(|a0: f64, ..| -> f64 { path(a0, ..).k })(args)`.
+                    Some(k) => {
+                        let path = &e.tokens;
+                        let args: Vec<proc_macro2::Ident> = (0..e.arity)
+                            .map(|i| quote::format_ident!("__a{}", i))
+                            .collect();
+                        let idx = syn::Index::from(k);
+                        quote::quote!((|#(#args: f64),*| -> f64 { #path(#(#args),*).#idx }))
+                    }
+                    None => e.tokens.clone(),
+                };
+                (placeholder(n), tokens)
+            })
             .collect();
         substitute(code, &paths)
     }
 
-    /// `extern fn name(x, ..) = path where d(x) = f, ..;`.
+    /// `extern fn name(x, ..) = path where d(x) = f, ..;` (or `-> (f64, ..)`: one
+    /// function of the table per component, `name.k`).
     pub(super) fn extern_fn(&mut self, decl: ExternFnDecl) -> Lowering<()> {
         let name = decl.name.to_string();
         let path = path_text(&decl.path);
         let arity = decl.args.len();
+        let outputs = decl.outputs;
         let me = Extern {
             path: path.clone(),
             arity,
             tokens: decl.path.to_token_stream(),
+            outputs,
+            component: None,
         };
         if let Some(was) = self.externs.get(&name) {
             if *was == me {
@@ -92,8 +122,8 @@ impl Lowered {
                 &decl.name,
                 format!(
                     "`extern fn {name}` is declared twice, differently (`{}` of {} \
-                     argument(s) before): give one of them another name",
-                    was.path, was.arity
+                     argument(s) and {} result(s) before): give one of them another name",
+                    was.path, was.arity, was.outputs
                 ),
             ));
         }
@@ -108,7 +138,7 @@ impl Lowered {
                 return Err(err(a, format!("argument `{a}` is named twice")));
             }
         }
-        let mut partials: Vec<Option<Func>> = vec![None; arity];
+        let mut given: Vec<Option<&syn::Path>> = vec![None; arity];
         for (arg, dpath) in &decl.partials {
             let Some(i) = decl.args.iter().position(|a| a == arg) else {
                 return Err(err(
@@ -123,54 +153,88 @@ impl Lowered {
                     ),
                 ));
             };
-            if partials[i].is_some() {
+            if given[i].is_some() {
                 return Err(err(
                     arg,
                     format!("the derivative in `{arg}` is given twice"),
                 ));
             }
-            partials[i] = Some(self.partial_function(dpath, arity)?);
+            given[i] = Some(dpath);
         }
-        let f = UserFunction {
-            name: name.clone(),
-            arity,
-            rust_path: placeholder(&name),
-            partials,
-            eval: None,
+        let components: Vec<Option<usize>> = if outputs == 1 {
+            vec![None]
+        } else {
+            (0..outputs).map(Some).collect()
         };
-        self.scope
-            .cx
-            .user_function(f)
-            .map_err(|e| core(&decl.name, e))?;
-        self.externs.insert(name.clone(), me);
-        self.sites.functions.insert(name, decl.name.span());
+        for comp in components {
+            let mut partials: Vec<Option<Func>> = vec![None; arity];
+            for (slot, dpath) in partials.iter_mut().zip(&given) {
+                if let Some(dp) = dpath {
+                    *slot = Some(self.partial_function(dp, arity, comp.map(|k| (k, outputs)))?);
+                }
+            }
+            let fname = comp.map_or_else(|| name.clone(), |k| component_name(&name, k));
+            let f = UserFunction {
+                name: fname.clone(),
+                arity,
+                rust_path: placeholder(&fname),
+                partials,
+                eval: None,
+            };
+            self.scope
+                .cx
+                .user_function(f)
+                .map_err(|e| core(&decl.name, e))?;
+            if comp.is_some() {
+                self.externs.insert(
+                    fname.clone(),
+                    Extern {
+                        component: comp,
+                        ..me.clone()
+                    },
+                );
+            }
+            self.sites.functions.insert(fname, decl.name.span());
+        }
+        self.externs.insert(name, me);
         Ok(())
     }
 
-    /// The function a `d(x) = path` names: an `extern fn` declared before (by name,
-    /// with the same number of arguments, so its own derivatives are known too), or a
-    /// new function of that path, named by its last segment, whose derivatives are
-    /// not given.
-    fn partial_function(&mut self, p: &syn::Path, arity: usize) -> Lowering<Func> {
+    /// The function a `d(x) = path` names (for a tuple-valued `extern fn`, its
+    /// component `k` of `n`: the path returns the tuple of the components'
+    /// derivatives): an `extern fn` declared before (by name, with the same number of
+    /// arguments and results, so its own derivatives are known too), or a new
+    /// function of that path, named by its last segment, whose derivatives are not
+    /// given.
+    fn partial_function(
+        &mut self,
+        p: &syn::Path,
+        arity: usize,
+        comp: Option<(usize, usize)>,
+    ) -> Lowering<Func> {
         let text = path_text(p);
         let Some(last) = p.segments.last().map(|s| s.ident.to_string()) else {
             return Err(err(p, "expected the path of a Rust function"));
         };
+        let outputs = comp.map_or(1, |c| c.1);
+        let fname = comp.map_or_else(|| last.clone(), |(k, _)| component_name(&last, k));
         if let Some(was) = self.externs.get(&last).cloned() {
             let same = p.get_ident().is_some() || was.path == text;
             if same
                 && was.arity == arity
-                && let Some(f) = self.scope.cx.function(&last)
+                && was.outputs == outputs
+                && let Some(f) = self.scope.cx.function(&fname)
             {
                 return Ok(f);
             }
             return Err(err(
                 p,
                 format!(
-                    "`{last}` is already an `extern fn` of {} argument(s) at `{}`: a \
-                     derivative takes the function's {arity} argument(s); name another \
-                     function, or declare this one as `extern fn` first",
-                    was.arity, was.path
+                    "`{last}` is already an `extern fn` of {} argument(s) and {} result(s) \
+                     at `{}`: a derivative takes the function's {arity} argument(s) and \
+                     returns as many results as it ({outputs}); name another function, or \
+                     declare this one as `extern fn` first",
+                    was.arity, was.outputs, was.path
                 ),
             ));
         }
@@ -183,24 +247,44 @@ impl Lowered {
                 ),
             ));
         }
-        let f = UserFunction {
-            name: last.clone(),
+        let base = Extern {
+            path: text,
             arity,
-            rust_path: placeholder(&last),
-            partials: vec![None; arity],
-            eval: None,
+            tokens: p.to_token_stream(),
+            outputs,
+            component: None,
         };
-        let h = self.scope.cx.user_function(f).map_err(|e| core(p, e))?;
-        self.externs.insert(
-            last.clone(),
-            Extern {
-                path: text,
+        let mut found = None;
+        let comps: Vec<Option<usize>> = match comp {
+            None => vec![None],
+            Some((_, n)) => (0..n).map(Some).collect(),
+        };
+        for c in comps {
+            let cname = c.map_or_else(|| last.clone(), |k| component_name(&last, k));
+            let f = UserFunction {
+                name: cname.clone(),
                 arity,
-                tokens: p.to_token_stream(),
-            },
-        );
-        self.sites.functions.insert(last, p.span_of_last());
-        Ok(h)
+                rust_path: placeholder(&cname),
+                partials: vec![None; arity],
+                eval: None,
+            };
+            let h = self.scope.cx.user_function(f).map_err(|e| core(p, e))?;
+            if c.is_some() {
+                self.externs.insert(
+                    cname.clone(),
+                    Extern {
+                        component: c,
+                        ..base.clone()
+                    },
+                );
+            }
+            if cname == fname {
+                found = Some(h);
+            }
+            self.sites.functions.insert(cname, p.span_of_last());
+        }
+        self.externs.insert(last, base);
+        found.ok_or_else(|| crate::diag::internal(p, "no component function").into())
     }
 }
 

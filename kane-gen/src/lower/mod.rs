@@ -266,6 +266,15 @@ impl Lowered {
             Item::Point { name, on, expr } => self.point(&name, on.as_ref(), &expr),
             Item::Let { name, expr, .. } => {
                 let v = self.scope.eval(&expr)?;
+                if self.including == 0 {
+                    let ids = match &v {
+                        crate::scope::Value::Scalar(s) => vec![*s],
+                        crate::scope::Value::Vector(w) => w.parts().flat_map(|(_, c)| c).collect(),
+                    };
+                    self.sites
+                        .lets
+                        .push((quote::ToTokens::to_token_stream(&expr), ids));
+                }
                 self.scope
                     .bind(&name, crate::scope::Binding::Value(v), Kind::Let)
             }

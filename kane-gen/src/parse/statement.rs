@@ -152,7 +152,11 @@ fn semi(input: ParseStream, what: &str, last: &dyn ToTokens) -> syn::Result<()> 
     ))
 }
 
-/// `f64`, the one type an `extern fn` takes and returns; `what` says where.
+/// The most values an `extern fn` may return as a tuple.
+pub const MAX_OUTPUTS: usize = 12;
+
+/// `f64`, the one type an `extern fn` takes and returns (alone or in a tuple); `what`
+/// says where.
 fn f64_type(input: ParseStream, what: &str) -> syn::Result<()> {
     let ty: syn::Type = input.parse()?;
     if let syn::Type::Path(p) = &ty
@@ -164,8 +168,8 @@ fn f64_type(input: ParseStream, what: &str) -> syn::Result<()> {
     Err(syn::Error::new(
         ty.span(),
         format!(
-            "an `extern fn` {what} `f64` only: a law with several outputs is one \
-             `extern fn` per output (e.g. `creep_x(..)` and `creep_y(..)`)"
+            "an `extern fn` {what} `f64` only (several results: a tuple of them, \
+             `-> (f64, f64)`, taken in expressions as `law(..).0`, `law(..).1`)"
         ),
     ))
 }
@@ -200,9 +204,35 @@ fn extern_fn(input: ParseStream) -> syn::Result<Item> {
             "an `extern fn` takes at least one argument: a constant is a parameter",
         ));
     }
+    let mut outputs = 1;
     if input.peek(Token![->]) {
         input.parse::<Token![->]>()?;
-        f64_type(input, "returns")?;
+        if input.peek(syn::token::Paren) {
+            let tuple;
+            syn::parenthesized!(tuple in input);
+            let span = tuple.span();
+            let mut n = 0;
+            while !tuple.is_empty() {
+                f64_type(&tuple, "returns")?;
+                n += 1;
+                if tuple.is_empty() {
+                    break;
+                }
+                tuple.parse::<Token![,]>()?;
+            }
+            if !(2..=MAX_OUTPUTS).contains(&n) {
+                return Err(syn::Error::new(
+                    span,
+                    format!(
+                        "an `extern fn` returns one `f64` or a tuple of 2 to {MAX_OUTPUTS} \
+                         `f64`s, e.g. `-> (f64, f64, f64)`"
+                    ),
+                ));
+            }
+            outputs = n;
+        } else {
+            f64_type(input, "returns")?;
+        }
     }
     let path: syn::Path = if input.peek(Token![=]) {
         input.parse::<Token![=]>()?;
@@ -245,6 +275,7 @@ fn extern_fn(input: ParseStream) -> syn::Result<Item> {
         args,
         path,
         partials,
+        outputs,
     }))
 }
 

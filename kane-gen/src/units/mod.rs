@@ -226,7 +226,16 @@ impl Units {
                 }
                 None => U::Unknown,
             },
-            Expr::Field(_) => U::Known(Unit::ONE),
+            // A component of a user's tuple-valued function: its units are not declared.
+            Expr::Field(f) => match &*f.base {
+                Expr::Call(c) => {
+                    for a in &c.args {
+                        self.walk(a, kinds)?;
+                    }
+                    U::Unknown
+                }
+                _ => U::Known(Unit::ONE),
+            },
             Expr::Unary(u) => match u.op {
                 UnOp::Neg(_) => self.walk(&u.expr, kinds)?,
                 _ => U::Unknown,
