@@ -300,6 +300,15 @@ pub enum Error {
     },
 }
 
+/// `a = 1, b = 2`.
+fn named_values(values: &[(String, f64)]) -> String {
+    values
+        .iter()
+        .map(|(n, v)| format!("{n} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -356,11 +365,7 @@ impl fmt::Display for Error {
                 "the mass matrix is singular (reciprocal condition estimate {rcond:e}, below \
                  {:e}) at {}",
                 crate::runtime::RCOND_MIN,
-                state
-                    .iter()
-                    .map(|(n, v)| format!("{n} = {v}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                named_values(state)
             ),
             Error::SingularConstraintForces { rcond, state } => write!(
                 f,
@@ -369,11 +374,7 @@ impl fmt::Display for Error {
                  constraint force a direction its body can move along independently of the \
                  others",
                 crate::runtime::RCOND_MIN,
-                state
-                    .iter()
-                    .map(|(n, v)| format!("{n} = {v}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                named_values(state)
             ),
             Error::NoConstraintForces => write!(
                 f,

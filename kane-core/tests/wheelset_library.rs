@@ -301,35 +301,6 @@ fn partial_velocities_and_accelerations_are_eqs_41_42_49_50() {
     assert_eq!(in_b(&mut cx, &w, &acc), ["0", "u5'", "0"], "(50)");
 }
 
-/// Auxiliary speeds of G along the contact normals and the normal forces
-/// `N_L l3` at P and `N_R r3` at Q as constraint forces; returns the two forces.
-fn normal_forces(
-    cx: &mut Context,
-    w: &mut wheelset::Wheelset,
-) -> (kane_core::mechanics::Vector, kane_core::mechanics::Vector) {
-    use kane_core::mechanics::Axis;
-    let m = &mut w.model;
-    let (g, p, q) = (
-        m.lookup_point("G").unwrap(),
-        m.lookup_point("P").unwrap(),
-        m.lookup_point("Q").unwrap(),
-    );
-    let (fl, fr) = (
-        m.frames().lookup("l").unwrap(),
-        m.frames().lookup("r").unwrap(),
-    );
-    let l3 = m.frames().unit(cx, fl, Axis::Z);
-    let r3 = m.frames().unit(cx, fr, Axis::Z);
-    m.auxiliary_speed(cx, "w_L", g, l3.clone()).unwrap();
-    m.auxiliary_speed(cx, "w_R", g, r3.clone()).unwrap();
-    let (nl, nr) = (cx.parameter("N_L").unwrap(), cx.parameter("N_R").unwrap());
-    let fl_v = l3.scale(cx, nl);
-    let fr_v = r3.scale(cx, nr);
-    m.constraint_force(p, fl_v.clone()).unwrap();
-    m.constraint_force(q, fr_v.clone()).unwrap();
-    (fl_v, fr_v)
-}
-
 /// Normal contact forces by auxiliary speeds (Kane's method for non-contributing
 /// forces): at the operating point both wheels carry
 /// `N = (W_A - 2 f12 sin(lambda)^2 / r0) / (2 cos(lambda))` along their contact normals
@@ -339,7 +310,7 @@ fn normal_forces(
 fn normal_contact_forces_at_the_operating_point() {
     let mut cx = Context::new();
     let mut w = wheelset(&mut cx, Contact::Tangency);
-    normal_forces(&mut cx, &mut w);
+    wheelset::normal_forces(&mut cx, &mut w);
     let d = w.model.derive(&mut cx).unwrap();
     let eqs = d.auxiliary_equations(&mut cx).unwrap();
     let unknowns = [cx.lookup("N_L").unwrap(), cx.lookup("N_R").unwrap()];
@@ -394,7 +365,7 @@ fn normal_contact_forces_at_the_operating_point() {
 fn gravitational_stiffnesses_from_the_normal_forces() {
     let mut cx = Context::new();
     let mut w = wheelset(&mut cx, Contact::Tangency);
-    let (fl_v, fr_v) = normal_forces(&mut cx, &mut w);
+    let (fl_v, fr_v) = wheelset::normal_forces(&mut cx, &mut w);
     let (g, p, q) = (
         w.model.lookup_point("G").unwrap(),
         w.model.lookup_point("P").unwrap(),

@@ -177,12 +177,7 @@ impl Scope {
                 self.call(&f.to_string(), f, &args, e)
             }
             Expr::MethodCall(m) => {
-                let mut args: Vec<&Expr> = vec![&m.receiver];
-                args.extend(m.args.iter());
-                let name = match m.method.to_string().as_str() {
-                    "powi" => "pow".to_string(),
-                    other => other.to_string(),
-                };
+                let (name, args) = crate::scope::method_call(m);
                 self.call(&name, &m.method, &args, e)
             }
             _ => Err(err(

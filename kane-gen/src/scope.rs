@@ -300,3 +300,15 @@ pub fn as_expr(i: &syn::Ident) -> Expr {
 pub fn span_of(e: &Expr) -> Span {
     e.span()
 }
+
+/// `x.sin()`, `x.powi(2)`: the function a method call stands for and its arguments,
+/// the receiver first.
+pub fn method_call(m: &syn::ExprMethodCall) -> (String, Vec<&syn::Expr>) {
+    let mut args: Vec<&syn::Expr> = vec![&m.receiver];
+    args.extend(m.args.iter());
+    let name = match m.method.to_string().as_str() {
+        "powi" => "pow".to_string(),
+        other => other.to_string(),
+    };
+    (name, args)
+}

@@ -116,27 +116,17 @@ impl Sites {
                 return Some(syn::Error::new_spanned(call, msg));
             }
         }
-        for (tokens, ids) in &self.loads {
-            let mut seen = std::collections::BTreeSet::new();
-            let mut stack: Vec<kane_core::Id> = ids.clone();
-            while let Some(id) = stack.pop() {
-                if !seen.insert(id) {
-                    continue;
-                }
-                let node = cx.node(id);
-                if matches!(node, kane_core::Node::Call(..)) && cx.to_text_short(id) == expr {
-                    return Some(match tokens {
-                        Some(t) => match call_in(t, expr) {
-                            Some(call) => syn::Error::new_spanned(call, msg),
-                            None => syn::Error::new_spanned(t, msg),
-                        },
-                        None => syn::Error::new(self.model, msg),
-                    });
-                }
-                stack.extend(node.children());
-            }
-        }
-        None
+        let (tokens, _) = self
+            .loads
+            .iter()
+            .find(|(_, ids)| contains_call(cx, ids, expr))?;
+        Some(match tokens {
+            Some(t) => match call_in(t, expr) {
+                Some(call) => syn::Error::new_spanned(call, msg),
+                None => syn::Error::new_spanned(t, msg),
+            },
+            None => syn::Error::new(self.model, msg),
+        })
     }
 
     /// An error of the derivation stage, spanned on the statement it is about.

@@ -8,24 +8,9 @@ use proc_macro2::TokenStream;
 #[path = "../benches/support/inputs.rs"]
 mod inputs;
 
-fn errors(out: &TokenStream) -> Vec<String> {
-    let mut msgs = Vec::new();
-    let mut tokens = out.clone().into_iter();
-    while let Some(t) = tokens.next() {
-        if let proc_macro2::TokenTree::Ident(i) = &t
-            && i == "compile_error"
-        {
-            for t in tokens.by_ref() {
-                if let proc_macro2::TokenTree::Group(g) = t {
-                    let lit: syn::LitStr = syn::parse2(g.stream()).expect("a message literal");
-                    msgs.push(lit.value());
-                    break;
-                }
-            }
-        }
-    }
-    msgs
-}
+#[path = "support/errors.rs"]
+mod support;
+use support::errors;
 
 /// The blocks with one piece of source text replaced in the block named `block`.
 fn edited(block: &str, from: &str, to: &str) -> Vec<inputs::Block> {

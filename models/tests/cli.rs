@@ -23,6 +23,17 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-14 * b.abs().max(1e-300)
 }
 
+/// A parameter's value in the JSON of `parameters`.
+fn value_of(j: &Value, name: &str) -> f64 {
+    j.as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == name)
+        .unwrap()["value"]
+        .as_f64()
+        .unwrap()
+}
+
 fn json(args: &[&str]) -> Value {
     let (code, out, err) = run(args);
     assert_eq!(code, 0, "{err}");
@@ -106,15 +117,7 @@ fn toml_files_with_units_checked_against_the_model() {
          k_psi = { value = 1.2e5, unit = \"N m/rad\" }\n",
     );
     let j = json(&["--params", &good, "--json", "parameters"]);
-    let get = |n: &str| {
-        j.as_array()
-            .unwrap()
-            .iter()
-            .find(|p| p["name"] == n)
-            .unwrap()["value"]
-            .as_f64()
-            .unwrap()
-    };
+    let get = |n: &str| value_of(&j, n);
     assert_eq!(
         (get("l"), get("m_f"), get("k_y"), get("k_psi")),
         (3.0, 18000.0, 3.5e4, 1.2e5)
@@ -165,15 +168,7 @@ fn parameter_files_and_refusals() {
     let good = dir.join("good.json");
     std::fs::write(&good, r#"{"l": 3.0, "m_f": 18000}"#).unwrap();
     let j = json(&["--params", good.to_str().unwrap(), "--json", "parameters"]);
-    let get = |n: &str| {
-        j.as_array()
-            .unwrap()
-            .iter()
-            .find(|p| p["name"] == n)
-            .unwrap()["value"]
-            .as_f64()
-            .unwrap()
-    };
+    let get = |n: &str| value_of(&j, n);
     assert_eq!((get("l"), get("m_f")), (3.0, 18000.0));
     let unknown = dir.join("unknown.json");
     std::fs::write(&unknown, r#"{"mass": 1}"#).unwrap();

@@ -15,7 +15,6 @@
 //!   geometry.
 
 use kane::SVector;
-use kane_core::mechanics::Axis;
 use kane_core::reference::wheelset;
 use kane_core::{Context, Symbol};
 use models::Wheelset;
@@ -75,25 +74,7 @@ fn normal_forces_at_the_operating_point() {
 fn library_forces(v: f64, x: &State) -> [f64; 2] {
     let mut cx = Context::new();
     let mut w = wheelset::wheelset(&mut cx, wheelset::Contact::Tangency);
-    let m = &mut w.model;
-    let (g, p, q) = (
-        m.lookup_point("G").unwrap(),
-        m.lookup_point("P").unwrap(),
-        m.lookup_point("Q").unwrap(),
-    );
-    let (fl, fr) = (
-        m.frames().lookup("l").unwrap(),
-        m.frames().lookup("r").unwrap(),
-    );
-    let l3 = m.frames().unit(&cx, fl, Axis::Z);
-    let r3 = m.frames().unit(&cx, fr, Axis::Z);
-    m.auxiliary_speed(&mut cx, "w_L", g, l3.clone()).unwrap();
-    m.auxiliary_speed(&mut cx, "w_R", g, r3.clone()).unwrap();
-    let (nl, nr) = (cx.parameter("N_L").unwrap(), cx.parameter("N_R").unwrap());
-    let fl_v = l3.scale(&mut cx, nl);
-    let fr_v = r3.scale(&mut cx, nr);
-    m.constraint_force(p, fl_v).unwrap();
-    m.constraint_force(q, fr_v).unwrap();
+    wheelset::normal_forces(&mut cx, &mut w);
     let d = w.model.derive(&mut cx).unwrap();
     let aux = d.auxiliary_equations(&mut cx).unwrap();
     let eqs = d.equations(&mut cx).unwrap();

@@ -11,8 +11,14 @@ use serde_json::Value;
 /// The job without its nonlinear part (minutes in the test profile; that part is
 /// checked by `tests/nonlinear.rs`).
 fn job<S: AsRef<OsStr>>(args: &[S]) -> (i32, String, String) {
+    let mut all: Vec<&OsStr> = vec![OsStr::new("--skip-nonlinear")];
+    all.extend(args.iter().map(AsRef::as_ref));
+    raw_job(&all)
+}
+
+/// The main job with exactly these arguments.
+fn raw_job<S: AsRef<OsStr>>(args: &[S]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_wheelset"))
-        .arg("--skip-nonlinear")
         .args(args)
         .output()
         .expect("the main job runs");
@@ -248,17 +254,7 @@ fn a_custom_sweep_prints_csv_or_json_and_writes_where_asked() {
 /// `wheelset model NAME ..`: the generic command line on a shipped model.
 #[test]
 fn the_main_job_is_the_generic_command_line_on_the_shipped_models() {
-    let run = |args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_wheelset"))
-            .args(args)
-            .output()
-            .expect("the main job runs");
-        (
-            out.status.code().unwrap_or(-1),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        )
-    };
+    let run = |args: &[&str]| raw_job(args);
     use kane::LinearModel;
     let (code, out, err) = run(&["model", "wagon", "--json", "critical-speed", "--hi", "60"]);
     assert_eq!(code, 0, "{err}");

@@ -261,3 +261,30 @@ pub fn wheelset(cx: &mut Context, contact: Contact) -> Wheelset {
     );
     Wheelset { model, q, u }
 }
+
+/// Auxiliary speeds of G along the contact normals `l3`, `r3` and the normal forces
+/// `N_L l3` at P and `N_R r3` at Q as constraint forces, declared by hand through the
+/// library API (the route independent of the macro's `constraint_force`); returns the
+/// two forces. Panics on a wheelset that is not [`wheelset`]'s.
+pub fn normal_forces(cx: &mut Context, w: &mut Wheelset) -> (Vector, Vector) {
+    let m = &mut w.model;
+    let (g, p, q) = (
+        m.lookup_point("G").unwrap(),
+        m.lookup_point("P").unwrap(),
+        m.lookup_point("Q").unwrap(),
+    );
+    let (fl, fr) = (
+        m.frames().lookup("l").unwrap(),
+        m.frames().lookup("r").unwrap(),
+    );
+    let l3 = m.frames().unit(cx, fl, Axis::Z);
+    let r3 = m.frames().unit(cx, fr, Axis::Z);
+    m.auxiliary_speed(cx, "w_L", g, l3.clone()).unwrap();
+    m.auxiliary_speed(cx, "w_R", g, r3.clone()).unwrap();
+    let (nl, nr) = (cx.parameter("N_L").unwrap(), cx.parameter("N_R").unwrap());
+    let fl_v = l3.scale(cx, nl);
+    let fr_v = r3.scale(cx, nr);
+    m.constraint_force(p, fl_v.clone()).unwrap();
+    m.constraint_force(q, fr_v.clone()).unwrap();
+    (fl_v, fr_v)
+}

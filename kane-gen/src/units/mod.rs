@@ -249,12 +249,7 @@ impl Units {
                 None => U::Unknown,
             },
             Expr::MethodCall(m) => {
-                let mut args: Vec<&Expr> = vec![&m.receiver];
-                args.extend(m.args.iter());
-                let name = match m.method.to_string().as_str() {
-                    "powi" => "pow".to_string(),
-                    other => other.to_string(),
-                };
+                let (name, args) = crate::scope::method_call(m);
                 self.call(&name, &args, kinds)?
             }
             _ => U::Unknown,
