@@ -25,6 +25,10 @@ pub fn check_state(names: &[&str], x: &[f64]) -> Result<()> {
 
 /// Error unless every `(name, value)` is finite.
 pub fn check_inputs(inputs: &[(&str, f64)]) -> Result<()> {
+    // One branch for the common case (the loop below names the first bad one).
+    if inputs.iter().fold(true, |ok, p| ok & p.1.is_finite()) {
+        return Ok(());
+    }
     for &(name, value) in inputs {
         if !value.is_finite() {
             return Err(Error::NotFiniteInput {
@@ -283,15 +287,51 @@ fn singular_at(rcond: f64, inputs: &[(&str, f64)]) -> Error {
     }
 }
 
-/// `2^-e` for the power of two `2^e` nearest above `x > 0`.
+/// `2^-e` for the power of two `2^e` nearest above `x > 0` (`x` itself when it is
+/// one), read off the bits of a normal `x` (no logarithm: the equilibration of a
+/// small mass matrix costs a few nanoseconds per row).
 fn pow2_recip(x: f64) -> f64 {
-    let e = x.log2().ceil();
-    (-e).exp2()
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i64;
+    if biased == 0 || biased == 0x7ff {
+        // Subnormal (a non-finite `x` is refused by the callers before).
+        return (-x.log2().ceil()).exp2();
+    }
+    let e = biased - 1023 + i64::from(bits & ((1u64 << 52) - 1) != 0);
+    let r = 1023 - e;
+    if (1..0x7ff).contains(&r) {
+        f64::from_bits((r as u64) << 52)
+    } else {
+        (-(e as f64)).exp2()
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pow2_recip_scales_into_half_to_one() {
+        let mut x = 1.0e-300_f64;
+        while x < 1.0e300 {
+            for y in [x, x * 1.0000001, x * 1.5, x * 1.9999999] {
+                let p = pow2_recip(y);
+                assert_eq!(
+                    p.to_bits() & ((1u64 << 52) - 1),
+                    0,
+                    "a power of two for {y}"
+                );
+                let s = p * y;
+                assert!(s > 0.5 && s <= 1.0, "{y}: {s}");
+            }
+            x *= 2.0;
+        }
+        assert_eq!(pow2_recip(1.0), 1.0);
+        assert_eq!(pow2_recip(4.0), 0.25);
+        assert_eq!(pow2_recip(5.0), 0.125);
+        let sub = f64::MIN_POSITIVE / 8.0;
+        assert!(pow2_recip(sub) * sub > 0.5);
+    }
 
     #[test]
     fn solves_and_refuses_singular_mass_matrices() {
