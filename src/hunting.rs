@@ -193,3 +193,12 @@ pub fn cycle_at<M: Flow + Clone>(
         orbit: o,
     })
 }
+
+/// The branch options of the shipped models and the command line: the first orbit
+/// at 0.1 mm, steps up to 0.2 (scaled); [`hunting`] sets the amplitude's component and
+/// the range.
+pub fn branch_options() -> BranchOptions {
+    let mut o = BranchOptions::new(0, 1e-4, (1.0, 300.0));
+    o.max_step = 0.2;
+    o
+}

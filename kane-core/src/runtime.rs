@@ -204,15 +204,31 @@ impl<const N: usize> Factored<N> {
     }
 }
 
-fn singular(rcond: f64, names: &[&str], values: &[f64]) -> Error {
-    Error::SingularMass {
-        rcond,
-        state: names
-            .iter()
-            .zip(values)
-            .map(|(n, v)| ((*n).to_string(), *v))
-            .collect(),
+/// `(name, value)` pairs, owned, for an error.
+fn named(names: &[&str], values: &[f64]) -> Vec<(String, f64)> {
+    names
+        .iter()
+        .zip(values)
+        .map(|(n, v)| ((*n).to_string(), *v))
+        .collect()
+}
+
+/// Factor `m` (by its columns) and solve for every column of `cols` in place, or the
+/// error `fail` makes of the reciprocal condition estimate (zero for a zero row or
+/// column or a non-finite entry) when it is below [`RCOND_MIN`].
+fn factor_and_solve<const N: usize, const K: usize>(
+    m: &[[f64; N]; N],
+    cols: &mut [[f64; N]; K],
+    fail: impl Fn(f64) -> Error,
+) -> Result<()> {
+    let lu = Factored::new(m).ok_or_else(|| fail(0.0))?;
+    if lu.rcond.is_nan() || lu.rcond < RCOND_MIN {
+        return Err(fail(lu.rcond));
     }
+    for col in cols.iter_mut() {
+        lu.solve(col);
+    }
+    Ok(())
 }
 
 /// Solve `M a = f` in place (`f` becomes `a`) for a mass matrix given by its columns
@@ -225,12 +241,10 @@ pub fn solve_mass<const N: usize>(
     state_names: &[&str],
     state: &[f64],
 ) -> Result<()> {
-    let lu = Factored::new(m).ok_or_else(|| singular(0.0, state_names, state))?;
-    if lu.rcond.is_nan() || lu.rcond < RCOND_MIN {
-        return Err(singular(lu.rcond, state_names, state));
-    }
-    lu.solve(f);
-    Ok(())
+    factor_and_solve(m, std::array::from_mut(f), |rcond| Error::SingularMass {
+        rcond,
+        state: named(state_names, state),
+    })
 }
 
 /// `M^-1 B` in place for the columns of `B` (`b[j]` is column `j`), with the same
@@ -241,14 +255,10 @@ pub fn solve_columns<const N: usize, const K: usize>(
     b: &mut [[f64; N]; K],
     inputs: &[(&str, f64)],
 ) -> Result<()> {
-    let lu = Factored::new(m).ok_or_else(|| singular_at(0.0, inputs))?;
-    if lu.rcond.is_nan() || lu.rcond < RCOND_MIN {
-        return Err(singular_at(lu.rcond, inputs));
-    }
-    for col in b.iter_mut() {
-        lu.solve(col);
-    }
-    Ok(())
+    factor_and_solve(m, b, |rcond| Error::SingularMass {
+        rcond,
+        state: inputs.iter().map(|(n, v)| ((*n).to_string(), *v)).collect(),
+    })
 }
 
 /// Solve `A N = b` for the constraint forces in place (`b` is column 0 of `rhs`
@@ -262,29 +272,10 @@ pub fn solve_constraint_forces<const K: usize, const C: usize>(
     state_names: &[&str],
     state: &[f64],
 ) -> Result<()> {
-    let fail = |rcond: f64| Error::SingularConstraintForces {
+    factor_and_solve(a, rhs, |rcond| Error::SingularConstraintForces {
         rcond,
-        state: state_names
-            .iter()
-            .zip(state)
-            .map(|(n, v)| ((*n).to_string(), *v))
-            .collect(),
-    };
-    let lu = Factored::new(a).ok_or_else(|| fail(0.0))?;
-    if lu.rcond.is_nan() || lu.rcond < RCOND_MIN {
-        return Err(fail(lu.rcond));
-    }
-    for col in rhs.iter_mut() {
-        lu.solve(col);
-    }
-    Ok(())
-}
-
-fn singular_at(rcond: f64, inputs: &[(&str, f64)]) -> Error {
-    Error::SingularMass {
-        rcond,
-        state: inputs.iter().map(|(n, v)| ((*n).to_string(), *v)).collect(),
-    }
+        state: named(state_names, state),
+    })
 }
 
 /// `2^-e` for the power of two `2^e` nearest above `x > 0` (`x` itself when it is

@@ -219,14 +219,20 @@ impl Scope {
         }
     }
 
+    /// The number of components of an `extern fn` that returns a tuple (0 for any
+    /// other name).
+    fn components(&self, name: &str) -> usize {
+        (0..)
+            .take_while(|k| self.cx.function(&format!("{name}.{k}")).is_some())
+            .count()
+    }
+
     /// `law(..).k`: component `k` of an `extern fn` that returns a tuple.
     fn component(&mut self, c: &syn::ExprCall, f: &syn::ExprField) -> Lowering<Value> {
         let Some(name) = ident(&c.func) else {
             return Err(err(&c.func, "expected a function name"));
         };
-        let n = (0..)
-            .take_while(|k| self.cx.function(&format!("{name}.{k}")).is_some())
-            .count();
+        let n = self.components(&name.to_string());
         if n == 0 {
             return Err(err(
                 f,
@@ -440,10 +446,8 @@ impl Scope {
                 .map(Value::Scalar)
                 .map_err(|e| core(whole, e));
         }
-        if self.cx.function(&format!("{name}.0")).is_some() {
-            let n = (0..)
-                .take_while(|k| self.cx.function(&format!("{name}.{k}")).is_some())
-                .count();
+        let n = self.components(name);
+        if n > 0 {
             return Err(err(
                 whole,
                 format!(

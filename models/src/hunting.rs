@@ -4,11 +4,11 @@
 //! stepwise simulation that cross-checks the critical speed, the set-ups of the
 //! wheelset and the bogie, and the bifurcation diagrams.
 
-pub use kane::hunting::{CycleAt, Hunting, HuntingSetup, cycle_at, hunting};
+pub use kane::hunting::{CycleAt, Hunting, HuntingSetup, branch_options, cycle_at, hunting};
 
 use kane::SVector;
 use kane::core::analysis::ode::{Control, Observation, OdeError, OdeOptions, integrate};
-use kane::core::analysis::periodic::{Branch, BranchOptions, Orbit, OrbitSpec};
+use kane::core::analysis::periodic::{Branch, Orbit, OrbitSpec};
 
 /// One speed of the stepwise simulation: the speed, the last window's peak
 /// amplitude, the seconds simulated there.
@@ -131,14 +131,6 @@ pub fn bogie_setup(b: &crate::Bogie, hi: f64) -> HuntingSetup<'static> {
         range: (1.0, hi),
         bound: 1.3 * b.delta_f,
     }
-}
-
-/// The branch options the shipped models use: first orbit at 0.1 mm, steps up to
-/// 0.2 (scaled).
-pub fn branch_options() -> BranchOptions {
-    let mut o = BranchOptions::new(0, 1e-4, (1.0, 300.0));
-    o.max_step = 0.2;
-    o
 }
 
 /// One branch of a bifurcation diagram: a label (`mu = 0.3`), the branch and the

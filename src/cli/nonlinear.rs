@@ -5,12 +5,12 @@
 //! [`crate::hunting`]).
 
 use super::{Failure, Files};
-use crate::hunting::{HuntingSetup, hunting};
+use crate::hunting::{HuntingSetup, branch_options, hunting};
 use crate::plot::{Panel, Series};
 use crate::{LinearModel, ModelInfo};
 use kane_core::analysis::DVector;
 use kane_core::analysis::ode::{Control, Observation, OdeOptions, integrate};
-use kane_core::analysis::periodic::{BranchOptions, Flow};
+use kane_core::analysis::periodic::Flow;
 use serde_json::{Value, json};
 
 /// The arguments of `simulate`.
@@ -204,8 +204,9 @@ impl<M: Flow + LinearModel + ModelInfo + Clone> Nonlinear for With<M> {
             range: (a.lo, a.hi),
             bound,
         };
-        let mut o = BranchOptions::new(amp, 1e-4 * a.clearance / 9.1e-3, (a.lo, a.hi));
-        o.max_step = 0.2;
+        let mut o = branch_options();
+        // The shipped models' first orbit, 0.1 mm at a 9.1 mm clearance, scaled.
+        o.first_amplitude = 1e-4 * a.clearance / 9.1e-3;
         let h = hunting(&self.0, &setup, &o).map_err(|e| Failure::Analysis(e.to_string()))?;
         let points: Vec<(f64, f64, f64, bool)> = h
             .branch

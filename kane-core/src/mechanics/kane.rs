@@ -384,8 +384,8 @@ impl Derivation<'_> {
         Ok((mass, forcing))
     }
 
-    /// The derivative symbols `u'` of the independent speeds.
-    pub(crate) fn speed_derivatives(&self, cx: &mut Context) -> Result<Vec<Symbol>> {
+    /// The derivative symbols `u'` of the independent speeds, in their order.
+    pub fn speed_derivatives(&self, cx: &mut Context) -> Result<Vec<Symbol>> {
         self.independent
             .iter()
             .map(|&u| {

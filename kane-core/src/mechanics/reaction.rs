@@ -19,8 +19,6 @@ pub struct ConstraintForceSystem {
     pub coefficients: Vec<Vec<Id>>,
     /// `b`.
     pub rest: Vec<Id>,
-    /// The auxiliary equations themselves, `A N - b = 0` (for printing).
-    pub equations: Vec<Id>,
 }
 
 impl Model {
@@ -95,7 +93,6 @@ impl Derivation<'_> {
             unknowns,
             coefficients,
             rest,
-            equations,
         })
     }
 }

@@ -79,7 +79,6 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         for row in &mut sys.coefficients {
             *row = cx.simplify_trig_all(row).map_err(simplify)?;
         }
-        sys.equations = cx.simplify_trig_all(&sys.equations).map_err(simplify)?;
         Some(sys)
     } else {
         None
@@ -162,16 +161,11 @@ pub fn emit(mut low: Lowered) -> syn::Result<TokenStream> {
         _ => None,
     };
 
-    let accelerations: Vec<Symbol> = match &nonlinear {
-        Some(nl) if has_reactions => nl
-            .speeds
-            .iter()
-            .map(|u| {
-                cx.derivative_symbol(*u)
-                    .ok_or_else(|| crate::diag::internal(span, "a speed without a derivative"))
-            })
-            .collect::<syn::Result<_>>()?,
-        _ => Vec::new(),
+    let accelerations: Vec<Symbol> = if has_reactions {
+        d.speed_derivatives(cx)
+            .map_err(|e| sites.error(Stage::Other, "cannot form the constraint forces", e))?
+    } else {
+        Vec::new()
     };
     let mut extended_state: Vec<Symbol> = nonlinear_state.clone().unwrap_or_default();
     extended_state.extend(&accelerations);
