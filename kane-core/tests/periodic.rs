@@ -159,7 +159,7 @@ fn subcritical_branch_turns_at_the_fold() {
     }
     assert_eq!(b.folds.len(), 1, "{:?}", b.folds);
     let fold = P0 - 0.25;
-    assert!((b.folds[0] - fold).abs() < 1e-4, "{}", b.folds[0]);
+    assert!((b.folds[0] - fold).abs() < 1e-7, "{}", b.folds[0]);
     assert!((b.lowest_stable().unwrap() - fold).abs() < 1e-3);
 }
 

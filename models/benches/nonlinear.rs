@@ -1,8 +1,7 @@
 //! The nonlinear equations: the generated `rhs` and `jacobian` of the wheelset and
 //! the bogie (saturated creep, flange), 10 s of the bogie simulated on its hunting
-//! orbit, and the wheelset's bifurcation diagram (Hopf point to past the flange).
-//! The bogie's diagram takes about 18 s per run, so the main job reports its time
-//! instead (`cargo run --release -p models --bin wheelset`).
+//! orbit, and the bifurcation diagrams of the wheelset and the bogie (Hopf point to
+//! past the flange).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kane::SVector;
@@ -136,6 +135,9 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("wheelset_hopf_to_55_m_s", |b| {
         b.iter(|| black_box(hunting(&w, &wheelset_setup(&w, 55.0), &branch_options()).unwrap()))
+    });
+    g.bench_function("bogie_hopf_to_30_m_s", |b| {
+        b.iter(|| black_box(hunting(&bg, &bogie_setup(&bg, 30.0), &branch_options()).unwrap()))
     });
     g.finish();
 }

@@ -77,6 +77,18 @@ where
         Dense { t1, ..self.clone() }
     }
 
+    /// Component `i` of the solution at `t` (as [`Dense::at`], without forming the
+    /// whole state).
+    ///
+    /// # Panics
+    /// When `i` is not a component of the state.
+    pub fn component(&self, t: f64, i: usize) -> f64 {
+        let th = (t - self.t0) / self.h;
+        let th1 = 1.0 - th;
+        let [r0, r1, r2, r3, r4] = &self.r;
+        (((r4[i] * th1 + r3[i]) * th + r2[i]) * th1 + r1[i]) * th + r0[i]
+    }
+
     /// The solution at `t` (extrapolated if `t` is outside the step).
     pub fn at(&self, t: f64) -> OVector<f64, D> {
         let th = (t - self.t0) / self.h;

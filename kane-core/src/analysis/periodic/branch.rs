@@ -7,7 +7,10 @@
 //! each step predicts along the unit tangent of the branch (the null vector of the
 //! shooting Jacobian, signed to continue the previous one) in unknowns scaled by
 //! their size at the first orbit, and corrects by Newton on the pseudo-arclength
-//! condition. The step grows after easy corrections and halves after failures.
+//! condition. The step grows by half after a correction of at most six iterations
+//! and halves after a failure; a prediction whose residual is far off (`1e-2` of the
+//! orbit's size) or a corrector that needs more than two fresh Jacobians counts as a
+//! failure, since a shorter step costs less than either.
 
 use super::shoot::{Border, Solved, newton, unknowns_of};
 use super::{Flow, Hopf, Orbit, OrbitError, OrbitOptions, OrbitSpec};
@@ -307,7 +310,7 @@ pub fn continue_from_hopf(
                     }
                     continue;
                 }
-                let easy = s.orbit.iterations <= 4;
+                let easy = s.orbit.iterations <= 6;
                 let arc = points[points.len() - 1].s + (&s.y - &y).component_mul(&w).norm();
                 y = s.y;
                 t = nt;
@@ -367,7 +370,11 @@ fn along(
 
 /// Folds: where `dp/ds` changes sign between two orbits, located by the Illinois
 /// method on `dp/ds` along the arclength from the first of them (each evaluation an
-/// orbit of the branch), to `|dp/ds| < 1e-9` or 30 orbits; the parameter there.
+/// orbit of the branch), to `|dp/ds| < 1e-6` (the tangent is no more accurate than
+/// the monodromy's integration), an arclength bracket a thousandth of the step's, or
+/// 30 orbits; the parameter of the orbit with the smallest `|dp/ds|`. Near a fold
+/// `p` is stationary in the arclength, so its error is of the order of the square of
+/// the remaining distance: below `1e-7` of the parameter here.
 fn folds(
     flow: &mut impl Flow,
     spec: &OrbitSpec,
@@ -384,23 +391,27 @@ fn folds(
         }
         let from = &points[k - 1];
         let mut best = if ga.abs() < gb.abs() {
-            from.orbit.p
+            (ga.abs(), from.orbit.p)
         } else {
-            points[k].orbit.p
+            (gb.abs(), points[k].orbit.p)
         };
+        let span = points[k].s - from.s;
         crate::analysis::illinois::illinois(
             |c| {
                 let (s, t) = along(flow, spec, w, from, c, opts).ok()?;
-                best = s.orbit.p;
-                Some(t[t.len() - 1])
+                let g = t[t.len() - 1];
+                if g.abs() < best.0 {
+                    best = (g.abs(), s.orbit.p);
+                }
+                Some(g)
             },
             (0.0, ga),
-            (points[k].s - from.s, gb),
-            0.0,
-            1e-9,
+            (span, gb),
+            1e-3 * span.abs(),
+            1e-6,
             30,
         );
-        out.push(best);
+        out.push(best.1);
         after.push(k);
     }
     (out, after)

@@ -13,10 +13,15 @@
 //! (for a lateral velocity, the orbit starts at its turning point), which fixes the
 //! phase; the unknowns are the other periodic components at `t = 0` and the period.
 //!
-//! **Newton.** The residual `x_P(T) - x_P(0)` and its Jacobian `[Φ_PP - I, f_P(x(T))]`
-//! (Φ the monodromy matrix from the variational equations `Φ' = J Φ`, integrated with
-//! the orbit) are solved, bordered by one more condition (the parameter fixed, an
-//! amplitude fixed, or the pseudo-arclength condition), by a column-pivoted QR.
+//! **Newton.** The residual `x_P(T) - x_P(0)` and its Jacobian `[Φ_PP - I, f_P(x(T)),
+//! ψ_P]` (Φ the monodromy matrix from the variational equations `Φ' = J Φ`, for the
+//! columns the orbit needs, and `ψ = dx(T)/dp` from `ψ' = J ψ + df/dp`, both
+//! integrated on the orbit's own steps) are solved, bordered by one more condition
+//! (the parameter fixed, an amplitude fixed, or the pseudo-arclength condition), by
+//! a column-pivoted QR. Along a branch the previous orbit's Jacobian serves as a
+//! chord, improved by Broyden's update after each step; while the residual is large
+//! it is integrated at the looser tolerance of the monodromy (inexact Newton), and
+//! convergence is judged only on the accurate integration.
 //!
 //! ```
 //! use kane_core::analysis::periodic::{Flow, OrbitOptions, OrbitSpec, orbit};
@@ -329,6 +334,16 @@ impl OrbitSpec {
             return bad(format!("component {i} of the base state is not finite"));
         }
         Ok(())
+    }
+
+    /// The columns of the monodromy matrix the orbit needs: the periodic components
+    /// and the slaved ones (whose columns are added to their sources'), ascending.
+    pub(crate) fn monodromy_columns(&self) -> Vec<usize> {
+        let mut cols: Vec<usize> = self.periodic.clone();
+        cols.extend(self.slaved.iter().map(|&(i, _, _)| i));
+        cols.sort_unstable();
+        cols.dedup();
+        cols
     }
 
     /// The periodic components other than the section: the unknowns with the period.
