@@ -108,14 +108,29 @@ struct Scratch {
     x: [Vec<Complex<f64>>; 3],
 }
 
-/// `e^z - 1 - z - z^2 / 2` for `z >= 0`, without cancellation for small `z`.
-fn third_order_tail(z: f64) -> f64 {
+/// `e^z - 1 - z - z^2 / 2` for `z >= 0` given `ez = e^z`, without cancellation for
+/// small `z`, rounded up.
+fn third_order_tail(z: f64, ez: f64) -> f64 {
     if z < 0.1 {
         // The series, whose terms decrease fast; bounded above by its first terms
         // times 1.01.
         z * z * z / 6.0 * (1.0 + z / 4.0 + z * z / 20.0) * 1.01
     } else {
-        z.exp_m1() - z - z * z / 2.0
+        // At least 1.7e-4 of `ez` here: the allowance covers `ez`'s rounding.
+        (ez - 1.0 - z - z * z / 2.0) + 8.0 * f64::EPSILON * ez
+    }
+}
+
+/// `|z|` as `sqrt(re^2 + im^2)`, within two ulps of `hypot` (which guards against
+/// overflow at a cost that dominated the exclusion); `hypot` where the squares leave
+/// the normal range.
+#[inline]
+fn modulus(z: Complex<f64>) -> f64 {
+    let m = z.re * z.re + z.im * z.im;
+    if m.is_finite() && m >= f64::MIN_POSITIVE {
+        m.sqrt()
+    } else {
+        z.norm()
     }
 }
 
@@ -144,7 +159,7 @@ fn distance_to_parallelogram(
         } else {
             0.0
         };
-        (base + dir * x).norm()
+        modulus(base + dir * x)
     };
     edge(p + u * h, v, k)
         .min(edge(p - u * h, v, k))
@@ -174,22 +189,33 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
         for z in roots {
             let diff = sc - z;
             prod *= diff;
-            let y = diff.inv();
+            let d2 = diff.norm_sqr();
+            let inv = d2.recip();
+            let y = Complex::new(diff.re * inv, -diff.im * inv);
             e1 += y;
             p2 += y * y;
-            s1 += y.norm();
+            s1 += if d2.is_finite() && d2 >= f64::MIN_POSITIVE && inv.is_finite() {
+                inv.sqrt()
+            } else {
+                y.norm()
+            };
         }
         n = roots.len();
         let e2 = (e1 * e1 - p2) * 0.5;
         scratch.x[0].push(prod);
         scratch.x[1].push(prod * e1);
         scratch.x[2].push(prod * e2);
-        let q = lw * prod.norm();
+        let q = lw * modulus(prod);
         let z = delta * s1;
-        tail += q * third_order_tail(z);
-        size += q * z.exp();
-        // Each factor's computed root may be off by EIGEN_ERROR.
-        eigen += q * EIGEN_ERROR * s1 * ((delta + EIGEN_ERROR) * s1).exp();
+        let ez = z.exp();
+        tail += q * third_order_tail(z, ez);
+        size += q * ez;
+        // Each factor's computed root may be off by EIGEN_ERROR:
+        // `e^((delta + EIGEN_ERROR) s1) = e^z e^(EIGEN_ERROR s1)`, the second factor
+        // bounded by `1 + 2 EIGEN_ERROR s1` while that exponent is below one.
+        let ee = EIGEN_ERROR * s1;
+        let grow = if ee < 1.0 { 1.0 + 2.0 * ee } else { ee.exp() };
+        eigen += q * ee * ez * grow;
         size0 += q;
         eigen0 += q * EIGEN_ERROR * s1;
     }
@@ -205,7 +231,7 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
             if m < 2 {
                 a[r][m] = sum;
             }
-            let norm = sum.norm() * hm;
+            let norm = modulus(sum) * hm;
             match (r, m) {
                 (0, 0) | (0, 1) | (1, 0) => {}
                 (0, _) => speed_rest += norm,
@@ -223,7 +249,7 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
         iv.hm[1],
         hw,
     );
-    omega_rest += hx * a[1][0].norm();
+    omega_rest += hx * modulus(a[1][0]);
     let ulps = 8.0 * f64::EPSILON * (n + 2 * d + 4) as f64;
     let rounding = ulps * size + eigen;
     let floor = ulps * size0 + eigen0;
@@ -233,11 +259,11 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
     }
     // Below the noise floor of rounding and eigenvalue errors, finer frequencies do not
     // help: only a narrower speed interval (or a bracket) does.
-    let omega_fine = hw <= 4.0 * (hx + EIGEN_ERROR) || a[0][0].norm() <= 2.0 * floor;
+    let omega_fine = hw <= 4.0 * (hx + EIGEN_ERROR) || modulus(a[0][0]) <= 2.0 * floor;
     // Split the dimension that contributes more: to the linear part when it reaches
     // zero, to the remainder otherwise.
     let (by_speed, by_omega) = if first == 0.0 || first <= 0.5 * bound {
-        (iv.hm[1] * a[0][1].norm(), hw * a[1][0].norm())
+        (iv.hm[1] * modulus(a[0][1]), hw * modulus(a[1][0]))
     } else {
         (speed_rest, omega_rest)
     };
