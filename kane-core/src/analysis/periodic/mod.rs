@@ -108,7 +108,8 @@ pub struct OrbitOptions {
     /// The integrator's options for the orbit with its variational equations (the
     /// monodromy matrix steers Newton and gives the multipliers, which need about
     /// `1e-7`; it costs the Jacobian at every stage, so it is integrated more
-    /// loosely).
+    /// loosely), and for the residuals of Newton's first iterations, while they are
+    /// far above [`OrbitOptions::tolerance`].
     pub monodromy_ode: OdeOptions,
     /// Newton stops when the scaled residual is below this (default `1e-10`).
     pub tolerance: f64,
