@@ -381,17 +381,13 @@ pub(crate) fn newton(
         }
         // The residual: tight from the accurate integration; loose from the shot
         // with the monodromy when there is one, else from a loose integration.
-        let (shot, shot_tight) = match kept.take() {
-            Some((s, t)) if t || !tight => (s, t),
-            _ if !tight && mono.is_some() => {
-                let s = mono
-                    .as_ref()
-                    .map(Shot::without_monodromy)
-                    .unwrap_or_else(|| {
-                        unreachable!("the shot with the monodromy was just integrated")
-                    });
-                (s, false)
-            }
+        let loose_mono = mono
+            .as_ref()
+            .filter(|_| !tight)
+            .map(Shot::without_monodromy);
+        let (shot, shot_tight) = match (kept.take(), loose_mono) {
+            (Some((s, t)), _) if t || !tight => (s, t),
+            (_, Some(s)) => (s, false),
             _ => {
                 let ode = if tight {
                     &opts.ode
