@@ -286,3 +286,58 @@ fn random_laurent_systems_agree_with_a_brute_force_scan() {
     // The random systems do cross (the test would be empty otherwise).
     assert!(crossings >= 20, "{crossings}");
 }
+
+/// The companion matrix of `s^4 + a1 s^3 + a2 s^2 + a3 s + a4`.
+fn companion(a: [f64; 4]) -> DMatrix<f64> {
+    let mut m = DMatrix::zeros(4, 4);
+    for i in 0..3 {
+        m[(i, i + 1)] = 1.0;
+    }
+    for (j, aj) in a.iter().enumerate() {
+        m[(3, 3 - j)] = -aj;
+    }
+    m
+}
+
+#[test]
+fn the_one_dimensional_guard_decides_a_quartic_without_boxes() {
+    // s^4 + s^3 + 3 s^2 + v s + 1: Δ3 = a1 a2 a3 - a3^2 - a1^2 a4 = 3 v - v^2 - 1, zero
+    // at v = (3 ± √5) / 2; stable between. The Hurwitz guard alone decides every
+    // speed (no exclusion box).
+    let a = |v: f64| -> R { Ok(companion([1.0, 3.0, v, 1.0])) };
+    let s = stability(a, Some((0, 1)), 0.1, 5.0, &StabilityOptions::default()).unwrap();
+    assert!(s.certified() && s.unresolved.is_empty(), "{s:?}");
+    assert_eq!(s.boxes, 0);
+    let v = speeds(&s);
+    let want = [(3.0 - 5f64.sqrt()) / 2.0, (3.0 + 5f64.sqrt()) / 2.0];
+    assert_eq!(v.len(), 2, "{v:?}");
+    for (got, want) in v.iter().zip(want) {
+        assert!(close(*got, want, 1e-8), "{got} against {want}");
+    }
+    assert_eq!(s.changes[0].crossing.direction, Direction::BecomesStable);
+    assert_eq!(s.changes[1].crossing.direction, Direction::BecomesUnstable);
+    // The frequency at a crossing: ω^2 = a3 / a1 = v.
+    let f = s.changes[1].crossing.frequency_hz * 2.0 * std::f64::consts::PI;
+    assert!(close(f * f, want[1], 1e-6), "{f}");
+    for c in &s.changes {
+        let (b1, b2) = c.certified_bracket.unwrap();
+        assert!(b1 <= c.crossing.speed && c.crossing.speed <= b2 && b2 - b1 <= 1e-6 * b2);
+    }
+}
+
+#[test]
+fn the_guard_finds_a_real_root_through_zero_and_a_crossing_by_a_pair() {
+    // s^4 + 2 s^3 + 5 s^2 + 3 s + (2 - v) (v - 0.5): the constant coefficient changes
+    // sign at v = 0.5 and v = 2 (a real root through zero), and Δ3 = 30 - 9 - 4 a4
+    // vanishes where a4 = 21 / 4, which (2 - v)(v - 0.5) never reaches: two crossings.
+    let a = |v: f64| -> R { Ok(companion([2.0, 5.0, 3.0, (2.0 - v) * (v - 0.5)])) };
+    let s = stability(a, Some((0, 2)), 0.1, 4.0, &StabilityOptions::default()).unwrap();
+    assert!(s.certified(), "{s:?}");
+    assert_eq!(s.boxes, 0);
+    let v = speeds(&s);
+    assert_eq!(v.len(), 2, "{v:?}");
+    assert!(close(v[0], 0.5, 1e-8) && close(v[1], 2.0, 1e-8), "{v:?}");
+    for c in &s.changes {
+        assert!(c.crossing.frequency_hz.abs() < 1e-6, "{c:?}");
+    }
+}

@@ -27,7 +27,7 @@ use super::piece::Piece;
 
 /// Allowance (normalised) for the error of the computed eigenvalues at the nodes: about
 /// `10^4 ε`, the error of an eigenvalue of condition number `10^4`.
-const EIGEN_ERROR: f64 = 1e-12;
+pub(super) const EIGEN_ERROR: f64 = 1e-12;
 
 /// What became of a part of the piece.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -282,32 +282,35 @@ type Pending = (f64, f64, Vec<(f64, f64)>);
 /// the rest of the piece is left to sampling.
 const MAX_BRACKETS: usize = 4096;
 
-/// Divides the piece into certified parts, brackets narrower than `bracket_rel` times
-/// their upper end, and (when `budget` boxes run out, or [`MAX_BRACKETS`] brackets
-/// are reached) uncertified parts, in order of speed.
-pub(super) fn exclude(piece: &Piece, bracket_rel: f64, budget: &mut usize) -> Vec<Segment> {
+/// Divides the part `[x1, x2]` of the piece (normalised coordinates) into certified
+/// parts, brackets narrower than `bracket_rel` times their upper end, and (when
+/// `budget` boxes run out, or [`MAX_BRACKETS`] brackets are reached) uncertified
+/// parts, in order of speed.
+pub(super) fn exclude(
+    piece: &Piece,
+    (x1, x2): (f64, f64),
+    bracket_rel: f64,
+    budget: &mut usize,
+) -> Vec<Segment> {
     let mut out: Vec<Segment> = Vec::new();
     let push = |out: &mut Vec<Segment>, _lo: f64, hi: f64, kind: Kind| match out.last_mut() {
         Some(last) if last.kind == kind => last.hi = hi,
         _ => out.push(Segment { hi, kind }),
     };
     if piece.marginal {
-        push(&mut out, piece.a, piece.b, Kind::Uncertified);
+        push(
+            &mut out,
+            piece.speed(x1),
+            piece.speed(x2),
+            Kind::Uncertified,
+        );
         return out;
     }
     let mut scratch = Scratch::default();
     // Speed intervals still to do, leftmost last, with the frequency boxes not yet
     // excluded for them.
-    let mut stack: Vec<Pending> = vec![(-1.0, 1.0, vec![(0.0, piece.omega)])];
-    let speed = |x: f64| {
-        if x == -1.0 {
-            piece.a
-        } else if x == 1.0 {
-            piece.b
-        } else {
-            piece.speed(x)
-        }
-    };
+    let mut stack: Vec<Pending> = vec![(x1, x2, vec![(0.0, piece.omega)])];
+    let speed = |x: f64| piece.speed(x);
     let mut brackets = 0;
     while let Some((x1, x2, pending)) = stack.pop() {
         let iv = interval(piece, x1, x2);

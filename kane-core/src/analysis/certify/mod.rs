@@ -12,14 +12,28 @@
 //! interpolation of `(v / b)^(-jlo) p`). A root crosses the threshold line
 //! `Re s = σ` (the verdict's threshold of [`Tolerance`]) at some speed of an interval
 //! only if the interpolant vanishes somewhere on that line for some speed of the
-//! interval; the exclusion test bounds how much the interpolant can vary over a box of
-//! speeds and frequencies (see `exclude.rs`) and excludes the box when its value at
-//! the centre is larger. Boxes that fail are split (in frequency or speed, whichever
-//! half of the bound dominates) until every frequency of a speed interval is excluded
-//! (a *certified* interval: the number of roots above the threshold is constant
-//! there) or the interval is narrower than [`StabilityOptions::bracket_rel`] (a
-//! *bracket*). Frequencies beyond a bound from the nodes' eigenvalues need no boxes:
-//! there the leading term dominates.
+//! interval. Two tests decide that:
+//!
+//! * **The guard** (`guard.rs`), tried first on wide pieces: a root reaches the line
+//!   only where the shifted polynomial's constant term or its Hurwitz determinant
+//!   `Δ_(m-1)` (Orlando's product of the pairwise sums of its roots) vanishes. Both are
+//!   polynomials in the speed, evaluated from the nodes' coefficients in
+//!   midpoint-radius arithmetic (every rounding and the eigenvalues' error allowance
+//!   carried), at both edges of the threshold strip; Bernstein coefficients of their
+//!   interpolants on an interval prove "no zero" or "exactly one simple zero", which
+//!   is bisected to a bracket. One dimension only, no frequencies.
+//! * **The exclusion** (`exclude.rs`), where the guard cannot decide (its balls too
+//!   wide: the Hurwitz determinant of a stiff polynomial loses its digits to
+//!   cancellation), on standard pieces: the test bounds how much the interpolant can
+//!   vary over a box of speeds and frequencies and excludes the box when its value at
+//!   the centre is larger. Boxes that fail are split (in frequency or speed, whichever
+//!   half of the bound dominates) until every frequency of a speed interval is
+//!   excluded or the interval is narrower than [`StabilityOptions::bracket_rel`].
+//!   Frequencies beyond a bound from the nodes' eigenvalues need no boxes: there the
+//!   leading term dominates.
+//!
+//! Either way a part ends *certified* (the number of roots above the threshold is
+//! constant there) or as a *bracket* narrower than [`StabilityOptions::bracket_rel`].
 //!
 //! The roots above the threshold are then counted by the eigenvalues at every bracket's
 //! ends, and each change of the count is narrowed by the ITP root finder on the
@@ -44,7 +58,9 @@
 //!
 //! [`LinearModel::speed_degrees`]: https://docs.rs/kane
 
+mod ball;
 mod exclude;
+mod guard;
 mod piece;
 
 use std::f64::consts::PI;
@@ -58,6 +74,7 @@ use super::options::{CriticalSpeedOptions, Crossing, Direction, Tolerance};
 use super::routh::critical_speed_routh;
 use super::search::{Sample, itp};
 use exclude::{Kind, Segment, exclude};
+use guard::{Guard, Made, Part};
 use piece::Piece;
 
 /// Which margin narrows a change of the verdict (stable to unstable or back).
@@ -374,11 +391,19 @@ impl Run<'_> {
     }
 }
 
-/// The geometric pieces of `[lo, hi]`: ratio at most 8, and at most `10^6` across
-/// the interpolated polynomial's degree.
-fn pieces(lo: f64, hi: f64, (jlo, jhi): (i32, i32)) -> Vec<(f64, f64)> {
+/// Decades across the interpolated polynomial's degree of the pieces the exclusion
+/// works on: `(b / a)^(jhi - jlo) <= 10^4`.
+const STANDARD: f64 = 4.0;
+
+/// The same for the guard's first, wide pieces.
+const WIDE: f64 = 12.0;
+
+/// The geometric pieces of `[lo, hi]`: ratio at most `10^(decades / (jhi - jlo))`
+/// and at most 8 (`10^3` for wide pieces).
+fn pieces(lo: f64, hi: f64, (jlo, jhi): (i32, i32), decades: f64) -> Vec<(f64, f64)> {
     let span = f64::from((jhi - jlo).max(1));
-    let ratio = 10f64.powf(4.0 / span).min(8.0);
+    let cap = if decades > STANDARD { 1e3 } else { 8.0 };
+    let ratio = 10f64.powf(decades / span).min(cap);
     let n = ((hi / lo).ln() / ratio.ln()).ceil().max(1.0);
     let n = if n.is_finite() {
         n.min(1e6) as usize
@@ -447,21 +472,61 @@ where
     let mut segments: Vec<Segment> = Vec::new();
     match degrees {
         Some(deg) => {
-            let parts = pieces(lo, hi, deg);
+            // The guard first, on wide pieces; what it leaves undecided is covered by
+            // standard pieces, by the guard where it decides there and the exclusion
+            // elsewhere.
+            let mut parts: Vec<(f64, f64)> = Vec::new();
+            let mut ranges: Vec<(f64, f64, Option<Kind>)> = Vec::new();
+            // A model whose guard degree is too high says so on its first piece.
+            let mut usable = true;
+            for (a, b) in pieces(lo, hi, deg, WIDE) {
+                let found = if usable {
+                    let piece =
+                        Piece::build(run.state_at, (a, b), deg, opts.tolerance, &mut run.work)?;
+                    run.evaluations += piece.evaluations;
+                    let (found, ok) = guarded(&piece, opts.bracket_rel);
+                    usable = ok;
+                    found
+                } else {
+                    vec![(a, b, None)]
+                };
+                for r in found {
+                    // Adjacent undecided ranges merged: they get the same standard
+                    // pieces as a range never tried by the guard.
+                    match ranges.last_mut() {
+                        Some(last) if last.2.is_none() && r.2.is_none() => last.1 = r.1,
+                        _ => ranges.push(r),
+                    }
+                }
+            }
+            for (a, b, kind) in &ranges {
+                if kind.is_none() {
+                    parts.extend(pieces(*a, *b, deg, STANDARD));
+                }
+            }
             let count = parts.len();
-            for (i, (a, b)) in parts.into_iter().enumerate() {
-                let piece = Piece::build(run.state_at, (a, b), deg, opts.tolerance, &mut run.work)?;
-                run.evaluations += piece.evaluations;
-                // Each piece gets an equal share of what is left, so one piece that
-                // cannot be decided leaves the others certified.
-                let share = (opts.max_boxes - spent) / (count - i);
-                let mut budget = share;
-                let segs = exclude(&piece, opts.bracket_rel, &mut budget);
-                spent += share - budget;
-                for s in segs {
-                    match segments.last_mut() {
-                        Some(last) if last.kind == s.kind => last.hi = s.hi,
-                        _ => segments.push(s),
+            let mut next = parts.into_iter().enumerate().peekable();
+            for (_, b, kind) in ranges {
+                if let Some(kind) = kind {
+                    push_segment(&mut segments, Segment { hi: b, kind });
+                    continue;
+                }
+                while let Some(&(i, (pa, pb))) = next.peek() {
+                    if pa >= b {
+                        break;
+                    }
+                    next.next();
+                    let piece =
+                        Piece::build(run.state_at, (pa, pb), deg, opts.tolerance, &mut run.work)?;
+                    run.evaluations += piece.evaluations;
+                    // Each piece gets an equal share of what is left, so one piece that
+                    // cannot be decided leaves the others certified.
+                    let share = (opts.max_boxes - spent) / (count - i);
+                    let mut budget = share;
+                    let segs = cover(&piece, opts.bracket_rel, &mut budget);
+                    spent += share - budget;
+                    for s in segs {
+                        push_segment(&mut segments, s);
                     }
                 }
             }
@@ -473,6 +538,84 @@ where
     }
     let boxes = spent;
     assemble(&mut run, lo, hi, &segments, boxes)
+}
+
+/// Appends a segment, merged with the last one when of the same kind.
+fn push_segment(segments: &mut Vec<Segment>, s: Segment) {
+    match segments.last_mut() {
+        Some(last) if last.kind == s.kind => last.hi = s.hi,
+        _ => segments.push(s),
+    }
+}
+
+/// The guard's verdict on a piece, as speed ranges: certified, brackets, and `None`
+/// where it cannot decide (all of a marginal piece); and false when the model's guard
+/// degree is too high for any piece.
+fn guarded(piece: &Piece, bracket_rel: f64) -> (Vec<(f64, f64, Option<Kind>)>, bool) {
+    if piece.marginal {
+        return (vec![(piece.a, piece.b, None)], true);
+    }
+    let guard = match Guard::of(piece) {
+        Made::NoRoots => return (vec![(piece.a, piece.b, Some(Kind::Certified))], true),
+        Made::TooHigh => return (vec![(piece.a, piece.b, None)], false),
+        Made::Ready(g) => g,
+    };
+    let mut out: Vec<(f64, f64, Option<Kind>)> = Vec::new();
+    for part in guard.cover(piece, bracket_rel) {
+        let (x1, x2, kind) = match part {
+            Part::Certified(x1, x2) => (x1, x2, Some(Kind::Certified)),
+            Part::Bracket(x1, x2) => (x1, x2, Some(Kind::Bracket)),
+            Part::Undecided(x1, x2) => (x1, x2, None),
+        };
+        let (v1, v2) = (piece.speed(x1), piece.speed(x2));
+        match out.last_mut() {
+            Some(last) if last.2 == kind && kind != Some(Kind::Bracket) => last.1 = v2,
+            _ => out.push((v1, v2, kind)),
+        }
+    }
+    (out, true)
+}
+
+/// The piece divided into certified parts, brackets and uncertified parts: by the
+/// one-dimensional guard where it decides, by the exclusion elsewhere.
+fn cover(piece: &Piece, bracket_rel: f64, budget: &mut usize) -> Vec<Segment> {
+    if piece.marginal {
+        return exclude(piece, (-1.0, 1.0), bracket_rel, budget);
+    }
+    let guard = match Guard::of(piece) {
+        // No root at all: nothing crosses.
+        Made::NoRoots => {
+            return vec![Segment {
+                hi: piece.b,
+                kind: Kind::Certified,
+            }];
+        }
+        Made::TooHigh => return exclude(piece, (-1.0, 1.0), bracket_rel, budget),
+        Made::Ready(g) => g,
+    };
+    let mut out: Vec<Segment> = Vec::new();
+    let mut push = |s: Segment| match out.last_mut() {
+        Some(last) if last.kind == s.kind => last.hi = s.hi,
+        _ => out.push(s),
+    };
+    for part in guard.cover(piece, bracket_rel) {
+        match part {
+            Part::Certified(_, x2) => push(Segment {
+                hi: piece.speed(x2),
+                kind: Kind::Certified,
+            }),
+            Part::Bracket(_, x2) => push(Segment {
+                hi: piece.speed(x2),
+                kind: Kind::Bracket,
+            }),
+            Part::Undecided(x1, x2) => {
+                for s in exclude(piece, (x1, x2), bracket_rel, budget) {
+                    push(s);
+                }
+            }
+        }
+    }
+    out
 }
 
 /// Counts at the segments' ends, the changes inside brackets and uncertified ranges,

@@ -62,10 +62,22 @@ pub(super) struct Piece {
 }
 
 impl Piece {
-    /// The speed at `x`.
+    /// The speed at `x` (exactly the piece's ends at `x = ±1`).
     pub fn speed(&self, x: f64) -> f64 {
+        if x == -1.0 {
+            return self.a;
+        }
+        if x == 1.0 {
+            return self.b;
+        }
         let (mid, half) = ((self.a + self.b) / 2.0, (self.b - self.a) / 2.0);
         mid + half * x
+    }
+
+    /// The coordinate `x` of a speed (the inverse of [`Piece::speed`]).
+    pub fn coordinate(&self, v: f64) -> f64 {
+        let (mid, half) = ((self.a + self.b) / 2.0, (self.b - self.a) / 2.0);
+        (v - mid) / half
     }
 
     /// `ℓ_k(x)` for every node.

@@ -1,0 +1,805 @@
+//! The one-dimensional guard: crossings of the threshold line located as the real
+//! zeros, in the speed, of two polynomials, with no search over frequencies.
+//!
+//! Let `P(s) = q(s + σ, x)` be the piece's interpolated characteristic polynomial
+//! (see `piece.rs`: degree `m` in `s`, degree `D - 1` in the speed coordinate `x`)
+//! shifted to a line `Re s = σ`. A root reaches that line at `x` only if
+//!
+//! * `g0(x) = P(0)` vanishes (a real root at `σ`), or
+//! * `g1(x) = Δ_{m-1}(P)` vanishes: the Hurwitz determinant of order `m - 1`, equal by
+//!   Orlando's formula to `± q_0^(m-1) Π_{i<j} (μ_i + μ_j)` over the shifted roots, so
+//!   zero whenever a pair `σ ± iω` is a root.
+//!
+//! Both are polynomials in `x` (of degrees `D - 1` and `(m - 1)(D - 1)`), evaluated at
+//! any speed from the coefficients at the nodes, in midpoint-radius arithmetic that
+//! carries the eigenvalues' error allowance and every rounding (`ball.rs`). On an
+//! interval, the guards' values at `N + 1` Chebyshev points give their Chebyshev
+//! series exactly up to a bound `E` (the Lebesgue constant times the largest radius,
+//! plus the transform's rounding). A guard has no zero there when `|b_0| > Σ |b_j| +
+//! E`, and exactly one (simple) zero when its values at the ends have opposite signs
+//! and its derivative is bounded away from zero (`|b_1| > Σ j^2 |b_j| + N^2 E`, by
+//! Markov's inequality for the error); that zero is then narrowed by bisection on
+//! ball evaluations to a bracket. Anything else splits the interval, and an interval
+//! the guard cannot decide (a guard within its error bound over it, a double zero) is
+//! left to the two-dimensional exclusion (`exclude.rs`).
+//!
+//! The threshold is a strip `[σ1, σ2]` (it follows the spectral scale); the guards
+//! are taken at both edges, so on an interval where none vanishes the number of roots
+//! inside the strip is constant, and it is checked to be zero at the interval's
+//! midpoint by Routh counts at both edges.
+
+use super::ball::{Ball, determinant};
+use super::exclude::EIGEN_ERROR;
+use super::piece::Piece;
+use nalgebra::{Complex, DMatrix};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// What the guard made of a part of the piece (normalised coordinates).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Part {
+    /// No root in the threshold strip at any speed of `[x1, x2]`.
+    Certified(f64, f64),
+    /// A zero of a guard inside, every other speed of the interval certified.
+    Bracket(f64, f64),
+    /// Left to the exclusion.
+    Undecided(f64, f64),
+}
+
+/// Intervals narrower than this (relative to their upper speed) are not split further.
+const FINEST: f64 = 1e-5;
+
+/// Levels of splitting at most below a piece.
+const MAX_DEPTH: usize = 40;
+
+/// A guard whose error bound exceeds this fraction of its values on an interval is
+/// too ill-conditioned there (the Hurwitz determinant of a stiff polynomial loses
+/// digits to cancellation): splitting would not help, and the interval is left to the
+/// exclusion at once.
+const NOISY: f64 = 1e-3;
+
+/// A guard's verdict on one interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Verdict {
+    NoZero,
+    /// Exactly one simple zero; the guard's sign at the interval's lower end.
+    OneZero(i8),
+    Unknown,
+}
+
+/// Guards of a higher degree in the speed are not tried: the Bernstein collocation
+/// matrix at the Chebyshev points grows ill-conditioned (about `2^N`), and models
+/// with that many roots have Hurwitz determinants without digits left anyway (the
+/// bogie's, degree 88, loses them all at low speed).
+const MAX_DEGREE: usize = 48;
+
+/// What [`Guard::of`] made of a piece.
+pub(super) enum Made {
+    /// No root at all (every root structural zero): nothing can cross.
+    NoRoots,
+    /// The guard's degree is above [`MAX_DEGREE`]: the piece is left to the exclusion.
+    TooHigh,
+    /// The guards.
+    Ready(Guard),
+}
+
+/// The guards of one piece.
+pub(super) struct Guard {
+    /// Degree in `s` (structural zeros divided out).
+    m: usize,
+    /// Nodes.
+    d: usize,
+    /// Degree of the highest guard in `x`.
+    n: usize,
+    /// Per strip edge: the coefficients of `Q_k(s + σ)` at node `k`, `k * (m + 1) + j`
+    /// (descending powers), and their error bounds.
+    coef: [Vec<f64>; 2],
+    err: [Vec<f64>; 2],
+    /// The points, weights and Bernstein tables of degree `N`.
+    tables: Rc<Tables>,
+}
+
+/// What depends on the guard's degree `N` only (computed once per degree and thread).
+struct Tables {
+    /// The Chebyshev points `cos(π (2i + 1) / (2 (N + 1)))`.
+    points: Vec<f64>,
+    /// `1 / Π_{j≠i} (t_i - t_j)`, the points' barycentric weights.
+    weights: Vec<f64>,
+    /// The Bernstein basis of degree `N` on `[-1, 1]` at the points, `i * (N + 1) + k`.
+    colloc: Vec<f64>,
+    /// Its inverse (values at the points to Bernstein coefficients, approximately).
+    inverse: Vec<f64>,
+    /// Bound on the Lebesgue constant of the `N + 1` points.
+    lebesgue: f64,
+}
+
+thread_local! {
+    static TABLES: RefCell<Vec<(usize, Rc<Tables>)>> = const { RefCell::new(Vec::new()) };
+}
+
+impl Tables {
+    /// The tables of degree `n`, from the thread's cache; `None` when the collocation
+    /// matrix cannot be inverted.
+    fn of(n: usize) -> Option<Rc<Tables>> {
+        let cached =
+            TABLES.with_borrow(|c| c.iter().find(|(k, _)| *k == n).map(|(_, t)| t.clone()));
+        if cached.is_some() {
+            return cached;
+        }
+        let points: Vec<f64> = (0..=n)
+            .map(|i| ((2 * i + 1) as f64 * std::f64::consts::PI / (2 * (n + 1)) as f64).cos())
+            .collect();
+        let colloc = DMatrix::from_fn(n + 1, n + 1, |i, k| {
+            bernstein(n, k, (points[i] + 1.0) / 2.0)
+        });
+        let inverse = colloc.clone().try_inverse()?;
+        let row_major = |m: &DMatrix<f64>| -> Vec<f64> { m.transpose().as_slice().to_vec() };
+        let weights = (0..=n)
+            .map(|i| {
+                let p: f64 = (0..=n)
+                    .filter(|&j| j != i)
+                    .map(|j| points[i] - points[j])
+                    .product();
+                1.0 / p
+            })
+            .collect();
+        let t = Rc::new(Tables {
+            colloc: row_major(&colloc),
+            inverse: row_major(&inverse),
+            weights,
+            points,
+            lebesgue: 2.0 / std::f64::consts::PI * ((n + 1) as f64).ln() + 1.0,
+        });
+        TABLES.with_borrow_mut(|c| {
+            if c.len() >= 8 {
+                c.remove(0);
+            }
+            c.push((n, t.clone()));
+        });
+        Some(t)
+    }
+}
+
+/// The guards sampled at the piece's Chebyshev points: between them, each is known
+/// as the interpolant of these balls (exactly, up to the balls' radii).
+struct Sampled {
+    vals: [Vec<Ball>; 4],
+}
+
+/// The Bernstein polynomial `C(n, k) u^k (1 - u)^(n - k)`.
+fn bernstein(n: usize, k: usize, u: f64) -> f64 {
+    let mut c = 1.0;
+    for j in 0..k {
+        c = c * (n - j) as f64 / (j + 1) as f64;
+    }
+    c * u.powi(k as i32) * (1.0 - u).powi((n - k) as i32)
+}
+
+/// `g1`: the Hurwitz determinant of order `m - 1` of the degree-`m` polynomial with
+/// coefficients `a` (descending), an unbounded ball when elimination cannot decide a
+/// pivot.
+fn hurwitz(a: &[Ball], h: &mut Vec<Ball>) -> Ball {
+    let m = a.len() - 1;
+    let k = m.saturating_sub(1);
+    if k == 0 {
+        return Ball::exact(1.0);
+    }
+    h.clear();
+    for i in 0..k {
+        for j in 0..k {
+            let t = 2 * j + 1;
+            h.push(if t >= i && t - i <= m {
+                a[t - i]
+            } else {
+                Ball::exact(0.0)
+            });
+        }
+    }
+    determinant(h, k).unwrap_or(Ball::new(0.0, f64::INFINITY))
+}
+
+/// Coefficients of `Π (s - z_i)` (descending, real parts) into `out`.
+fn expand(roots: &[Complex<f64>], out: &mut Vec<Complex<f64>>) {
+    out.clear();
+    out.push(Complex::new(1.0, 0.0));
+    for z in roots {
+        out.push(Complex::new(0.0, 0.0));
+        for j in (1..out.len()).rev() {
+            let prev = out[j - 1];
+            out[j] -= prev * z;
+        }
+    }
+}
+
+/// Coefficients of `Π (s + r_i)` for `r_i >= 0`, rounded up.
+fn expand_abs(r: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    out.push(1.0);
+    for &ri in r {
+        out.push(0.0);
+        for j in (1..out.len()).rev() {
+            out[j] += out[j - 1] * ri;
+        }
+    }
+    let up = 1.0 + 4.0 * (r.len() + 1) as f64 * f64::EPSILON;
+    out.iter_mut().for_each(|c| *c *= up);
+}
+
+impl Guard {
+    /// The guards of a piece that is not marginal.
+    pub fn of(piece: &Piece) -> Made {
+        let d = piece.x.len();
+        let m = piece.roots.first().map_or(0, Vec::len);
+        if m == 0 {
+            return Made::NoRoots;
+        }
+        let n = if m >= 2 { (m - 1) * (d - 1) } else { d - 1 };
+        if n > MAX_DEGREE {
+            return Made::TooHigh;
+        }
+        let mut coef = [
+            Vec::with_capacity(d * (m + 1)),
+            Vec::with_capacity(d * (m + 1)),
+        ];
+        let mut err = [
+            Vec::with_capacity(d * (m + 1)),
+            Vec::with_capacity(d * (m + 1)),
+        ];
+        let (mut c, mut shifted) = (Vec::new(), Vec::new());
+        let (mut lo, mut hi, mut mods) = (Vec::new(), Vec::new(), Vec::new());
+        let edges = [piece.strip.0, piece.strip.1];
+        let gamma = 8.0 * (m + 2) as f64 * f64::EPSILON;
+        for (e, &sigma) in edges.iter().enumerate() {
+            for (roots, &w) in piece.roots.iter().zip(&piece.w) {
+                shifted.clear();
+                shifted.extend(roots.iter().map(|z| z - sigma));
+                expand(&shifted, &mut c);
+                mods.clear();
+                mods.extend(shifted.iter().map(|z| z.norm()));
+                expand_abs(&mods, &mut lo);
+                mods.iter_mut().for_each(|r| *r += EIGEN_ERROR);
+                expand_abs(&mods, &mut hi);
+                for j in 0..=m {
+                    coef[e].push(c[j].re * w);
+                    // Roots off by EIGEN_ERROR each, the rounding of the expansion,
+                    // and the imaginary residue of a conjugate pair's product.
+                    let bound = (hi[j] - lo[j]) + gamma * hi[j] + c[j].im.abs();
+                    err[e].push(bound * w * (1.0 + 4.0 * f64::EPSILON));
+                }
+            }
+        }
+        let Some(tables) = Tables::of(n) else {
+            return Made::TooHigh;
+        };
+        Made::Ready(Guard {
+            m,
+            d,
+            n,
+            coef,
+            err,
+            tables,
+        })
+    }
+
+    /// The shifted polynomial's coefficients at `x`, as balls, for edge `e`.
+    fn coefficients(&self, basis: &[f64], e: usize, out: &mut Vec<Ball>) {
+        let m1 = self.m + 1;
+        let round = 4.0 * (self.d + 2) as f64 * f64::EPSILON;
+        out.clear();
+        for j in 0..m1 {
+            let (mut c, mut r, mut size) = (0.0, 0.0, 0.0);
+            for (k, l) in basis.iter().enumerate() {
+                let q = self.coef[e][k * m1 + j];
+                c += l * q;
+                r += l.abs() * self.err[e][k * m1 + j];
+                size += (l * q).abs();
+            }
+            out.push(Ball::new(
+                c,
+                (r + round * size) * (1.0 + 4.0 * f64::EPSILON),
+            ));
+        }
+    }
+
+    /// Roots with positive real part of the polynomial with coefficients `a`, by the
+    /// Routh array; `None` when a first-column entry holds zero.
+    fn routh_count(a: &[Ball], rows: &mut [Vec<Ball>; 2]) -> Option<usize> {
+        let m = a.len() - 1;
+        let [r0, r1] = rows;
+        r0.clear();
+        r1.clear();
+        r0.extend(a.iter().step_by(2).copied());
+        r1.extend(a.iter().skip(1).step_by(2).copied());
+        let mut changes = 0;
+        let mut prev = r0[0].sign();
+        if prev == 0 {
+            return None;
+        }
+        for _ in 0..m {
+            let lead = r1.first().copied()?;
+            let sign = lead.sign();
+            if sign == 0 {
+                return None;
+            }
+            if sign != prev {
+                changes += 1;
+            }
+            prev = sign;
+            // Next row: r0[j + 1] - (r0[0] / r1[0]) r1[j + 1].
+            let f = r0[0].div(lead)?;
+            let next: Vec<Ball> = (0..r0.len().saturating_sub(1))
+                .map(|j| {
+                    let b = r1.get(j + 1).copied().unwrap_or(Ball::exact(0.0));
+                    r0[j + 1] - f * b
+                })
+                .collect();
+            std::mem::swap(r0, r1);
+            *r1 = next;
+        }
+        Some(changes)
+    }
+
+    /// The four guards at `x`: `g0` and `g1` at the strip's lower edge, then at its
+    /// upper edge.
+    fn values(&self, piece: &Piece, x: f64, s: &mut Scratch) -> [Ball; 4] {
+        piece.basis(x, &mut s.basis);
+        let mut out = [Ball::exact(0.0); 4];
+        for e in 0..2 {
+            self.coefficients(&s.basis, e, &mut s.coef);
+            out[2 * e] = s.coef[self.m];
+            out[2 * e + 1] = hurwitz(&s.coef, &mut s.h);
+        }
+        out
+    }
+
+    /// The guards at `x` from their samples, by the modified Lagrange formula `ℓ(x) Σ
+    /// w_i f_i / (x - t_i)` (backward stable: rounding within `(5N + 5) ε Σ |ℓ_i(x)
+    /// f_i|`), with the samples' radii carried as `Σ |ℓ_i(x)| r_i`.
+    fn approx(&self, sampled: &Sampled, x: f64) -> [Ball; 4] {
+        let f = &sampled.vals;
+        let mut ell = 1.0;
+        for (i, t) in self.tables.points.iter().enumerate() {
+            let d = x - t;
+            if d == 0.0 {
+                return [f[0][i], f[1][i], f[2][i], f[3][i]];
+            }
+            ell *= d;
+        }
+        let (mut sum, mut size, mut rad) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        for (i, (t, w)) in self
+            .tables
+            .points
+            .iter()
+            .zip(&self.tables.weights)
+            .enumerate()
+        {
+            let l = w / (x - t);
+            for g in 0..4 {
+                let b = f[g][i];
+                let lc = l * b.c;
+                sum[g] += lc;
+                size[g] += lc.abs();
+                rad[g] += l.abs() * b.r;
+            }
+        }
+        let nf = (self.n + 1) as f64;
+        let round = (5.0 * nf + 5.0) * f64::EPSILON * ell.abs();
+        let up = 1.0 + 4.0 * nf * f64::EPSILON;
+        std::array::from_fn(|g| {
+            Ball::new(ell * sum[g], (ell.abs() * rad[g] + round * size[g]) * up)
+        })
+    }
+
+    /// True when no root lies inside the strip at `x` (Routh counts at both edges
+    /// agree); false when they differ or cannot be decided.
+    fn strip_empty(&self, piece: &Piece, x: f64, s: &mut Scratch) -> bool {
+        piece.basis(x, &mut s.basis);
+        let mut counts = [None; 2];
+        for (e, count) in counts.iter_mut().enumerate() {
+            self.coefficients(&s.basis, e, &mut s.coef);
+            *count = Guard::routh_count(&s.coef, &mut s.rows);
+        }
+        matches!(counts, [Some(a), Some(b)] if a == b)
+    }
+
+    /// The verdict on an interval of a guard from its values at the interval's
+    /// Chebyshev points: the Bernstein coefficients `β` of a polynomial `p` near the
+    /// interpolant (from the inverse collocation matrix), the bound `E >= |g - p|` on
+    /// the interval from the residuals at the points (the Lebesgue constant times the
+    /// largest, radii and rounding included), then the convex-hull property (no zero
+    /// when every `β_k` has one sign beyond `E`) and monotonicity (`dp/dt >= N/2
+    /// min Δβ`, against `N^2 E` for the error by Markov's inequality).
+    fn verdict(&self, vals: &[Ball], s: &mut Scratch) -> Verdict {
+        let n1 = self.n + 1;
+        if !vals.iter().all(|b| b.c.is_finite() && b.r.is_finite()) {
+            return Verdict::Unknown;
+        }
+        s.series.clear();
+        for i in 0..n1 {
+            let row = &self.tables.inverse[i * n1..(i + 1) * n1];
+            s.series
+                .push(row.iter().zip(vals).map(|(m, v)| m * v.c).sum());
+        }
+        let beta = &s.series;
+        let gamma = 2.0 * (n1 + 2) as f64 * f64::EPSILON;
+        let mut worst: f64 = 0.0;
+        for (i, v) in vals.iter().enumerate() {
+            let row = &self.tables.colloc[i * n1..(i + 1) * n1];
+            let (mut p, mut size) = (0.0, 0.0);
+            for (c, b) in row.iter().zip(beta) {
+                p += c * b;
+                size += (c * b).abs();
+            }
+            worst = worst.max((v.c - p).abs() + v.r + gamma * (size + v.c.abs()));
+        }
+        let e = self.tables.lebesgue * worst * (1.0 + 1e-9);
+        if !e.is_finite() {
+            return Verdict::Unknown;
+        }
+        let (lo, hi) = beta
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), b| {
+                (l.min(*b), h.max(*b))
+            });
+        if lo > e || hi < -e {
+            return Verdict::NoZero;
+        }
+        let sign = |v: f64| {
+            if v.abs() > e { v.signum() as i8 } else { 0 }
+        };
+        let (sl, su) = (sign(beta[0]), sign(beta[self.n]));
+        if sl == 0 || su == 0 || self.n == 0 {
+            return Verdict::Unknown;
+        }
+        let (dmin, dmax) = beta
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), d| {
+                (l.min(d), h.max(d))
+            });
+        let nf = self.n as f64;
+        let markov = nf * nf * e;
+        let slope = if dmin > 0.0 {
+            dmin
+        } else if dmax < 0.0 {
+            -dmax
+        } else {
+            0.0
+        };
+        if nf / 2.0 * slope * (1.0 - 1e-12) > markov {
+            if sl == su {
+                Verdict::NoZero
+            } else {
+                Verdict::OneZero(sl)
+            }
+        } else {
+            Verdict::Unknown
+        }
+    }
+
+    /// Narrows the single zero of guard `g` in `[x1, x2]` (sign `s1` at `x1`) to a
+    /// bracket of relative width `target` (or as narrow as the balls decide).
+    fn narrow(
+        &self,
+        piece: &Piece,
+        sampled: &Sampled,
+        g: usize,
+        (mut lo, mut hi): (f64, f64),
+        s1: i8,
+        target: f64,
+    ) -> (f64, f64) {
+        let width = |lo: f64, hi: f64| piece.speed(hi) - piece.speed(lo);
+        for _ in 0..200 {
+            if width(lo, hi) <= target * piece.speed(hi) {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            let sm = self.approx(sampled, mid)[g].sign();
+            if sm == s1 {
+                lo = mid;
+            } else if sm == -s1 {
+                hi = mid;
+            } else {
+                // The ball holds zero at the middle: try the quarter points.
+                let (q1, q3) = (0.5 * (lo + mid), 0.5 * (mid + hi));
+                let mut moved = false;
+                for q in [q1, q3] {
+                    if q <= lo || q >= hi {
+                        continue;
+                    }
+                    let sq = self.approx(sampled, q)[g].sign();
+                    if sq == s1 {
+                        lo = q;
+                        moved = true;
+                    } else if sq == -s1 {
+                        hi = q;
+                        moved = true;
+                    }
+                }
+                if !moved {
+                    break;
+                }
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Covers `[-1, 1]` of the piece with certified parts, brackets narrower than
+    /// `bracket_rel` (relative to their upper speed) around each zero of a guard, and
+    /// parts left undecided, in order.
+    pub fn cover(&self, piece: &Piece, bracket_rel: f64) -> Vec<Part> {
+        let mut s = Scratch::default();
+        let mut out = Vec::new();
+        // One evaluation first: a guard too noisy at the piece's middle is noisy on
+        // most of it.
+        if self
+            .values(piece, 0.0, &mut s)
+            .iter()
+            .any(|b| !(b.r.is_finite() && b.r <= NOISY * b.c.abs()))
+        {
+            out.push(Part::Undecided(-1.0, 1.0));
+            return out;
+        }
+        let mut sampled = Sampled {
+            vals: Default::default(),
+        };
+        for &t in &self.tables.points {
+            let g = self.values(piece, t, &mut s);
+            for (v, gi) in sampled.vals.iter_mut().zip(g) {
+                v.push(gi);
+            }
+        }
+        let mut stack = vec![(-1.0, 1.0, 0usize)];
+        let mut vals: [Vec<Ball>; 4] = Default::default();
+        while let Some((x1, x2, depth)) = stack.pop() {
+            let (xc, h) = (0.5 * (x1 + x2), 0.5 * (x2 - x1));
+            if depth == 0 {
+                vals.clone_from(&sampled.vals);
+            } else {
+                for v in &mut vals {
+                    v.clear();
+                }
+                for &t in &self.tables.points {
+                    for (v, b) in vals.iter_mut().zip(self.approx(&sampled, xc + h * t)) {
+                        v.push(b);
+                    }
+                }
+            }
+            // The series is in t (x = xc + h t): its value at t = -1 is at x1.
+            let verdicts: Vec<Verdict> = vals.iter().map(|v| self.verdict(v, &mut s)).collect();
+            let speed_width = piece.speed(x2) - piece.speed(x1);
+            let finest = speed_width <= FINEST * piece.speed(x2) || depth >= MAX_DEPTH;
+            let noisy = vals.iter().any(|v| {
+                let big = v.iter().map(|b| b.c.abs()).fold(0.0, f64::max);
+                !v.iter().all(|b| b.r <= NOISY * big)
+            });
+            if verdicts.contains(&Verdict::Unknown) {
+                if finest || noisy {
+                    out.push(Part::Undecided(x1, x2));
+                } else {
+                    // Split at the geometric middle of the speeds: the guards behave
+                    // like powers of the speed, so both halves get equal ratios.
+                    let (v1, v2) = (piece.speed(x1), piece.speed(x2));
+                    let vm = (v1 * v2).sqrt();
+                    let xm = if v1 > 0.0 && v2 > 2.0 * v1 {
+                        piece.coordinate(vm).clamp(x1, x2)
+                    } else {
+                        xc
+                    };
+                    let xm = if xm > x1 && xm < x2 { xm } else { xc };
+                    stack.push((xm, x2, depth + 1));
+                    stack.push((x1, xm, depth + 1));
+                }
+                continue;
+            }
+            // Each zero narrowed; brackets merged where they overlap.
+            let mut brackets: Vec<(f64, f64)> = Vec::new();
+            for (g, v) in verdicts.iter().enumerate() {
+                if let Verdict::OneZero(s1) = *v {
+                    brackets.push(self.narrow(
+                        piece,
+                        &sampled,
+                        g,
+                        (x1, x2),
+                        s1,
+                        0.25 * bracket_rel,
+                    ));
+                }
+            }
+            brackets.sort_by(|p, q| p.0.total_cmp(&q.0));
+            let mut merged: Vec<(f64, f64)> = Vec::new();
+            for b in brackets {
+                match merged.last_mut() {
+                    Some(last) if b.0 <= last.1 => last.1 = last.1.max(b.1),
+                    _ => merged.push(b),
+                }
+            }
+            let mut at = x1;
+            for (b1, b2) in merged {
+                if b1 > at {
+                    self.certify(piece, (at, b1), &mut s, &mut out);
+                }
+                let b1 = b1.max(at);
+                // A zero the balls could not narrow enough goes to the exclusion.
+                if piece.speed(b2) - piece.speed(b1) <= bracket_rel * piece.speed(b2) {
+                    out.push(Part::Bracket(b1, b2));
+                } else {
+                    out.push(Part::Undecided(b1, b2));
+                }
+                at = b2;
+            }
+            if at < x2 {
+                self.certify(piece, (at, x2), &mut s, &mut out);
+            }
+        }
+        out
+    }
+
+    /// A part where no guard vanishes: certified when the strip is empty at its middle.
+    fn certify(&self, piece: &Piece, (x1, x2): (f64, f64), s: &mut Scratch, out: &mut Vec<Part>) {
+        if self.strip_empty(piece, 0.5 * (x1 + x2), s) {
+            out.push(Part::Certified(x1, x2));
+        } else {
+            out.push(Part::Undecided(x1, x2));
+        }
+    }
+}
+
+/// Reused buffers.
+#[derive(Default)]
+struct Scratch {
+    basis: Vec<f64>,
+    coef: Vec<Ball>,
+    h: Vec<Ball>,
+    rows: [Vec<Ball>; 2],
+    series: Vec<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn balls(c: &[Complex<f64>]) -> Vec<Ball> {
+        c.iter()
+            .map(|z| Ball::new(z.re, 1e-15 * (1.0 + z.norm())))
+            .collect()
+    }
+
+    #[test]
+    fn hurwitz_determinant_is_orlandos_product() {
+        // Δ_{m-1} = (-1)^(m(m-1)/2) Π_{i<j} (μ_i + μ_j) for a monic polynomial.
+        let sets: [&[Complex<f64>]; 3] = [
+            &[
+                Complex::new(-1.0, 2.0),
+                Complex::new(-1.0, -2.0),
+                Complex::new(-0.5, 0.0),
+            ],
+            &[
+                Complex::new(-0.1, 1.0),
+                Complex::new(-0.1, -1.0),
+                Complex::new(-2.0, 0.0),
+                Complex::new(-0.3, 0.0),
+                Complex::new(0.2, 0.0),
+            ],
+            &[
+                Complex::new(0.05, 3.0),
+                Complex::new(0.05, -3.0),
+                Complex::new(-1.0, 0.5),
+                Complex::new(-1.0, -0.5),
+            ],
+        ];
+        let mut c = Vec::new();
+        let mut h = Vec::new();
+        for roots in sets {
+            expand(roots, &mut c);
+            let g = hurwitz(&balls(&c), &mut h);
+            let m = roots.len();
+            let mut want = Complex::new(1.0, 0.0);
+            for i in 0..m {
+                for j in i + 1..m {
+                    want *= roots[i] + roots[j];
+                }
+            }
+            let sign = if (m * (m - 1) / 2) % 2 == 0 {
+                1.0
+            } else {
+                -1.0
+            };
+            assert!(
+                (g.c - sign * want.re).abs() <= g.r + 1e-12 && g.r < 1e-9,
+                "{g:?} against {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn routh_counts_roots_in_the_right_half_plane() {
+        let mut rows = [Vec::new(), Vec::new()];
+        let mut c = Vec::new();
+        for (roots, want) in [
+            (vec![Complex::new(-1.0, 0.0), Complex::new(-2.0, 0.0)], 0),
+            (
+                vec![
+                    Complex::new(0.5, 1.0),
+                    Complex::new(0.5, -1.0),
+                    Complex::new(-3.0, 0.0),
+                ],
+                2,
+            ),
+            (
+                vec![
+                    Complex::new(1.0, 0.0),
+                    Complex::new(-0.2, 4.0),
+                    Complex::new(-0.2, -4.0),
+                    Complex::new(-2.0, 0.0),
+                ],
+                1,
+            ),
+        ] {
+            expand(&roots, &mut c);
+            assert_eq!(
+                Guard::routh_count(&balls(&c), &mut rows),
+                Some(want),
+                "{roots:?}"
+            );
+        }
+        // A root on the axis, or a pair symmetric about the origin (Routh's singular
+        // case), leaves the count undecided.
+        expand(
+            &[
+                Complex::new(1.0, 0.0),
+                Complex::new(-1.0, 0.0),
+                Complex::new(-3.0, 0.0),
+            ],
+            &mut c,
+        );
+        assert_eq!(Guard::routh_count(&balls(&c), &mut rows), None);
+        expand(&[Complex::new(0.0, 1.0), Complex::new(0.0, -1.0)], &mut c);
+        assert_eq!(Guard::routh_count(&balls(&c), &mut rows), None);
+    }
+
+    #[test]
+    fn bernstein_verdicts() {
+        let n = 6;
+        let t = Tables::of(n).unwrap();
+        let guard = Guard {
+            m: 2,
+            d: 7,
+            n,
+            coef: [Vec::new(), Vec::new()],
+            err: [Vec::new(), Vec::new()],
+            tables: t.clone(),
+        };
+        let mut s = Scratch::default();
+        let at = |f: &dyn Fn(f64) -> f64, r: f64| -> Vec<Ball> {
+            t.points.iter().map(|&x| Ball::new(f(x), r)).collect()
+        };
+        // A positive polynomial, a simple zero (decreasing through 0.3), a double zero.
+        let v = guard.verdict(&at(&|x| 1.5 + x * x * x - 0.2 * x, 1e-12), &mut s);
+        assert_eq!(v, Verdict::NoZero);
+        let v = guard.verdict(&at(&|x| (0.3 - x) * (2.0 + x * x), 1e-12), &mut s);
+        assert_eq!(v, Verdict::OneZero(1));
+        let v = guard.verdict(&at(&|x| (x - 0.3) * (x - 0.3), 1e-12), &mut s);
+        assert_eq!(v, Verdict::Unknown);
+        // Radii as large as the values decide nothing.
+        let v = guard.verdict(&at(&|x| 1.5 + x, 3.0), &mut s);
+        assert_eq!(v, Verdict::Unknown);
+        // Interpolation between the samples reproduces the polynomial.
+        let sampled = Sampled {
+            vals: std::array::from_fn(|g| at(&|x| x.powi(g as i32 + 2) - 0.1, 0.0)),
+        };
+        for x in [-0.93, -0.2, 0.0, 0.41, 0.999] {
+            let b = guard.approx(&sampled, x);
+            for (g, bg) in b.iter().enumerate() {
+                let want = x.powi(g as i32 + 2) - 0.1;
+                assert!(
+                    (bg.c - want).abs() <= bg.r.max(1e-14) && bg.r < 1e-13,
+                    "{bg:?}"
+                );
+            }
+        }
+    }
+}
