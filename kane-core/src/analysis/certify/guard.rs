@@ -528,8 +528,11 @@ impl Guard {
     }
 
     /// Covers `[-1, 1]` of the piece with certified parts, brackets narrower than
-    /// `bracket_rel` (relative to their upper speed) around each zero of a guard, and
-    /// parts left undecided, in order.
+    /// `bracket_rel` (relative to their upper speed) and parts left undecided, in
+    /// order. Each zero of a guard is narrowed to a quarter of `bracket_rel`; a narrow
+    /// part where a root stays inside the strip (between the zeros of the guards at
+    /// its two edges) joins the brackets beside it; brackets that touch are merged,
+    /// and a merged bracket wider than `bracket_rel` is left to the exclusion.
     pub fn cover(&self, piece: &Piece, bracket_rel: f64) -> Vec<Part> {
         let mut s = Scratch::default();
         let mut out = Vec::new();
@@ -620,32 +623,58 @@ impl Guard {
             let mut at = x1;
             for (b1, b2) in merged {
                 if b1 > at {
-                    self.certify(piece, (at, b1), &mut s, &mut out);
+                    self.certify(piece, (at, b1), bracket_rel, &mut s, &mut out);
                 }
-                let b1 = b1.max(at);
-                // A zero the balls could not narrow enough goes to the exclusion.
-                if piece.speed(b2) - piece.speed(b1) <= bracket_rel * piece.speed(b2) {
-                    out.push(Part::Bracket(b1, b2));
-                } else {
-                    out.push(Part::Undecided(b1, b2));
-                }
+                out.push(Part::Bracket(b1.max(at), b2));
                 at = b2;
             }
             if at < x2 {
-                self.certify(piece, (at, x2), &mut s, &mut out);
+                self.certify(piece, (at, x2), bracket_rel, &mut s, &mut out);
             }
         }
-        out
+        merge_brackets(piece, out, bracket_rel)
     }
 
     /// A part where no guard vanishes: certified when the strip is empty at its middle.
-    fn certify(&self, piece: &Piece, (x1, x2): (f64, f64), s: &mut Scratch, out: &mut Vec<Part>) {
+    /// Otherwise a root stays inside the strip over the part (between the zeros of the
+    /// guards at the strip's two edges, say, as it crosses): a narrow part is then a
+    /// bracket (its count is decided at its ends), a wide one is left to the exclusion.
+    fn certify(
+        &self,
+        piece: &Piece,
+        (x1, x2): (f64, f64),
+        bracket_rel: f64,
+        s: &mut Scratch,
+        out: &mut Vec<Part>,
+    ) {
         if self.strip_empty(piece, 0.5 * (x1 + x2), s) {
             out.push(Part::Certified(x1, x2));
+        } else if piece.speed(x2) - piece.speed(x1) <= bracket_rel * piece.speed(x2) {
+            out.push(Part::Bracket(x1, x2));
         } else {
             out.push(Part::Undecided(x1, x2));
         }
     }
+}
+
+/// Touching brackets merged; a merged bracket wider than `bracket_rel` becomes
+/// undecided.
+fn merge_brackets(piece: &Piece, parts: Vec<Part>, bracket_rel: f64) -> Vec<Part> {
+    let mut out: Vec<Part> = Vec::with_capacity(parts.len());
+    for p in parts {
+        match (out.last_mut(), p) {
+            (Some(Part::Bracket(_, hi)), Part::Bracket(_, b)) => *hi = b,
+            (_, p) => out.push(p),
+        }
+    }
+    for p in &mut out {
+        if let Part::Bracket(a, b) = *p
+            && piece.speed(b) - piece.speed(a) > bracket_rel * piece.speed(b)
+        {
+            *p = Part::Undecided(a, b);
+        }
+    }
+    out
 }
 
 /// Reused buffers.
