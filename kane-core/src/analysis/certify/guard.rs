@@ -10,18 +10,20 @@
 //!   Orlando's formula to `± q_0^(m-1) Π_{i<j} (μ_i + μ_j)` over the shifted roots, so
 //!   zero whenever a pair `σ ± iω` is a root.
 //!
-//! Both are polynomials in `x` (of degrees `D - 1` and `(m - 1)(D - 1)`), evaluated at
-//! any speed from the coefficients at the nodes, in midpoint-radius arithmetic that
-//! carries the eigenvalues' error allowance and every rounding (`ball.rs`). On an
-//! interval, the guards' values at `N + 1` Chebyshev points give their Chebyshev
-//! series exactly up to a bound `E` (the Lebesgue constant times the largest radius,
-//! plus the transform's rounding). A guard has no zero there when `|b_0| > Σ |b_j| +
-//! E`, and exactly one (simple) zero when its values at the ends have opposite signs
-//! and its derivative is bounded away from zero (`|b_1| > Σ j^2 |b_j| + N^2 E`, by
-//! Markov's inequality for the error); that zero is then narrowed by bisection on
-//! ball evaluations to a bracket. Anything else splits the interval, and an interval
-//! the guard cannot decide (a guard within its error bound over it, a double zero) is
-//! left to the two-dimensional exclusion (`exclude.rs`).
+//! Both are polynomials in `x` (of degrees `D - 1` and `(m - 1)(D - 1)`), evaluated
+//! from the coefficients at the nodes in midpoint-radius arithmetic that carries the
+//! eigenvalues' error allowance and every rounding (`ball.rs`), once per piece at the
+//! `N + 1` Chebyshev points; anywhere else each guard is the interpolant of those
+//! balls (with the interpolation's rounding bounded). On an interval, the guards'
+//! values at its own Chebyshev points give Bernstein coefficients `β` of a polynomial
+//! within `E` of the guard (the Lebesgue constant times the largest residual at the
+//! points). A guard has no zero there when every `β_k` has one sign beyond `E` (the
+//! convex hull), and exactly one simple zero when its ends have opposite signs beyond
+//! `E` and the differences `Δβ` keep one sign with `N/2 min |Δβ| > N^2 E` (the
+//! error's slope by Markov's inequality); that zero is then bisected on the balls to
+//! a bracket. Anything else splits the interval at its geometric middle speed, and
+//! an interval the guard cannot decide (a guard within its error over it, a double
+//! zero) is left to the two-dimensional exclusion (`exclude.rs`).
 //!
 //! The threshold is a strip `[σ1, σ2]` (it follows the spectral scale); the guards
 //! are taken at both edges, so on an interval where none vanishes the number of roots
@@ -40,7 +42,8 @@ use std::rc::Rc;
 pub(super) enum Part {
     /// No root in the threshold strip at any speed of `[x1, x2]`.
     Certified(f64, f64),
-    /// A zero of a guard inside, every other speed of the interval certified.
+    /// A zero of a guard inside, or a root inside the strip; narrower than the
+    /// bracket width.
     Bracket(f64, f64),
     /// Left to the exclusion.
     Undecided(f64, f64),
@@ -571,7 +574,7 @@ impl Guard {
                     }
                 }
             }
-            // The series is in t (x = xc + h t): its value at t = -1 is at x1.
+            // The Bernstein form is in t (x = xc + h t): its first coefficient is at x1.
             let verdicts: Vec<Verdict> = vals.iter().map(|v| self.verdict(v, &mut s)).collect();
             let speed_width = piece.speed(x2) - piece.speed(x1);
             let finest = speed_width <= FINEST * piece.speed(x2) || depth >= MAX_DEPTH;
