@@ -49,6 +49,15 @@ pub(super) struct Segment {
     pub kind: Kind,
 }
 
+/// Appends the part of the range that ends at `hi`, merged with the last part when
+/// of the same kind.
+pub(super) fn push_segment(out: &mut Vec<Segment>, hi: f64, kind: Kind) {
+    match out.last_mut() {
+        Some(last) if last.kind == kind => last.hi = hi,
+        _ => out.push(Segment { hi, kind }),
+    }
+}
+
 /// The verdict on one box.
 enum Test {
     Excluded,
@@ -293,24 +302,14 @@ pub(super) fn exclude(
     budget: &mut usize,
 ) -> Vec<Segment> {
     let mut out: Vec<Segment> = Vec::new();
-    let push = |out: &mut Vec<Segment>, _lo: f64, hi: f64, kind: Kind| match out.last_mut() {
-        Some(last) if last.kind == kind => last.hi = hi,
-        _ => out.push(Segment { hi, kind }),
-    };
     if piece.marginal {
-        push(
-            &mut out,
-            piece.speed(x1),
-            piece.speed(x2),
-            Kind::Uncertified,
-        );
+        push_segment(&mut out, piece.speed(x2), Kind::Uncertified);
         return out;
     }
     let mut scratch = Scratch::default();
     // Speed intervals still to do, leftmost last, with the frequency boxes not yet
     // excluded for them.
     let mut stack: Vec<Pending> = vec![(x1, x2, vec![(0.0, piece.omega)])];
-    let speed = |x: f64| piece.speed(x);
     let mut brackets = 0;
     while let Some((x1, x2, pending)) = stack.pop() {
         let iv = interval(piece, x1, x2);
@@ -333,26 +332,26 @@ pub(super) fn exclude(
                 Test::SplitSpeed => failed.push(bx),
             }
         }
-        let (v1, v2) = (speed(x1), speed(x2));
+        let (v1, v2) = (piece.speed(x1), piece.speed(x2));
         if out_of_budget {
-            push(&mut out, v1, v2, Kind::Uncertified);
-            while let Some((a, b, _)) = stack.pop() {
-                push(&mut out, speed(a), speed(b), Kind::Uncertified);
+            push_segment(&mut out, v2, Kind::Uncertified);
+            while let Some((_, b, _)) = stack.pop() {
+                push_segment(&mut out, piece.speed(b), Kind::Uncertified);
             }
             break;
         }
         if failed.is_empty() {
-            push(&mut out, v1, v2, Kind::Certified);
+            push_segment(&mut out, v2, Kind::Certified);
         } else if v2 - v1 <= bracket_rel * v2 || (x2 - x1) <= 4.0 * f64::EPSILON {
             brackets += 1;
             if brackets > MAX_BRACKETS {
-                push(&mut out, v1, v2, Kind::Uncertified);
-                while let Some((a, b, _)) = stack.pop() {
-                    push(&mut out, speed(a), speed(b), Kind::Uncertified);
+                push_segment(&mut out, v2, Kind::Uncertified);
+                while let Some((_, b, _)) = stack.pop() {
+                    push_segment(&mut out, piece.speed(b), Kind::Uncertified);
                 }
                 break;
             }
-            push(&mut out, v1, v2, Kind::Bracket);
+            push_segment(&mut out, v2, Kind::Bracket);
         } else {
             let xm = (x1 + x2) / 2.0;
             stack.push((xm, x2, failed.clone()));

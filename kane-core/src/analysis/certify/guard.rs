@@ -31,7 +31,7 @@
 //! midpoint by Routh counts at both edges.
 
 use super::ball::{Ball, determinant};
-use super::exclude::EIGEN_ERROR;
+use super::exclude::{EIGEN_ERROR, Kind};
 use super::piece::Piece;
 use nalgebra::{Complex, DMatrix};
 use std::cell::RefCell;
@@ -47,6 +47,24 @@ pub(super) enum Part {
     Bracket(f64, f64),
     /// Left to the exclusion.
     Undecided(f64, f64),
+}
+
+impl Part {
+    /// The part's ends (normalised coordinates).
+    pub fn ends(&self) -> (f64, f64) {
+        match *self {
+            Part::Certified(a, b) | Part::Bracket(a, b) | Part::Undecided(a, b) => (a, b),
+        }
+    }
+
+    /// What it is as a segment of the range; `None` when undecided.
+    pub fn kind(&self) -> Option<Kind> {
+        match self {
+            Part::Certified(..) => Some(Kind::Certified),
+            Part::Bracket(..) => Some(Kind::Bracket),
+            Part::Undecided(..) => None,
+        }
+    }
 }
 
 /// Intervals narrower than this (relative to their upper speed) are not split further.
@@ -240,6 +258,9 @@ impl Guard {
         if n > MAX_DEGREE {
             return Made::TooHigh;
         }
+        let Some(tables) = Tables::of(n) else {
+            return Made::TooHigh;
+        };
         let mut coef = [
             Vec::with_capacity(d * (m + 1)),
             Vec::with_capacity(d * (m + 1)),
@@ -271,9 +292,6 @@ impl Guard {
                 }
             }
         }
-        let Some(tables) = Tables::of(n) else {
-            return Made::TooHigh;
-        };
         Made::Ready(Guard {
             m,
             d,
@@ -575,7 +593,7 @@ impl Guard {
                 }
             }
             // The Bernstein form is in t (x = xc + h t): its first coefficient is at x1.
-            let verdicts: Vec<Verdict> = vals.iter().map(|v| self.verdict(v, &mut s)).collect();
+            let verdicts: [Verdict; 4] = std::array::from_fn(|g| self.verdict(&vals[g], &mut s));
             let speed_width = piece.speed(x2) - piece.speed(x1);
             let finest = speed_width <= FINEST * piece.speed(x2) || depth >= MAX_DEPTH;
             let noisy = vals.iter().any(|v| {
@@ -589,13 +607,12 @@ impl Guard {
                     // Split at the geometric middle of the speeds: the guards behave
                     // like powers of the speed, so both halves get equal ratios.
                     let (v1, v2) = (piece.speed(x1), piece.speed(x2));
-                    let vm = (v1 * v2).sqrt();
-                    let xm = if v1 > 0.0 && v2 > 2.0 * v1 {
-                        piece.coordinate(vm).clamp(x1, x2)
+                    let geometric = piece.coordinate((v1 * v2).sqrt());
+                    let xm = if v1 > 0.0 && v2 > 2.0 * v1 && x1 < geometric && geometric < x2 {
+                        geometric
                     } else {
                         xc
                     };
-                    let xm = if xm > x1 && xm < x2 { xm } else { xc };
                     stack.push((xm, x2, depth + 1));
                     stack.push((x1, xm, depth + 1));
                 }

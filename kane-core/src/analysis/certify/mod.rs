@@ -73,7 +73,7 @@ use super::kernel::Work;
 use super::options::{CriticalSpeedOptions, Crossing, Direction, Tolerance};
 use super::routh::critical_speed_routh;
 use super::search::{Sample, itp};
-use exclude::{Kind, Segment, exclude};
+use exclude::{Kind, Segment, exclude, push_segment};
 use guard::{Guard, Made, Part};
 use piece::Piece;
 
@@ -391,18 +391,17 @@ impl Run<'_> {
     }
 }
 
-/// Decades across the interpolated polynomial's degree of the pieces the exclusion
-/// works on: `(b / a)^(jhi - jlo) <= 10^4`.
-const STANDARD: f64 = 4.0;
+/// The pieces the exclusion works on: decades across the interpolated polynomial's
+/// degree, `(b / a)^(jhi - jlo) <= 10^4`, and a ratio `b / a` of at most 8.
+const STANDARD: (f64, f64) = (4.0, 8.0);
 
-/// The same for the guard's first, wide pieces.
-const WIDE: f64 = 12.0;
+/// The guard's first, wide pieces: `10^12` across the degree, ratio at most `10^3`.
+const WIDE: (f64, f64) = (12.0, 1e3);
 
 /// The geometric pieces of `[lo, hi]`: ratio at most `10^(decades / (jhi - jlo))`
-/// and at most 8 (`10^3` for wide pieces).
-fn pieces(lo: f64, hi: f64, (jlo, jhi): (i32, i32), decades: f64) -> Vec<(f64, f64)> {
+/// and at most `cap`.
+fn pieces(lo: f64, hi: f64, (jlo, jhi): (i32, i32), (decades, cap): (f64, f64)) -> Vec<(f64, f64)> {
     let span = f64::from((jhi - jlo).max(1));
-    let cap = if decades > STANDARD { 1e3 } else { 8.0 };
     let ratio = 10f64.powf(decades / span).min(cap);
     let n = ((hi / lo).ln() / ratio.ln()).ceil().max(1.0);
     let n = if n.is_finite() {
@@ -484,9 +483,16 @@ where
                     let piece =
                         Piece::build(run.state_at, (a, b), deg, opts.tolerance, &mut run.work)?;
                     run.evaluations += piece.evaluations;
-                    let (found, ok) = guarded(&piece, opts.bracket_rel);
+                    let (parts, ok) = guard_parts(&piece, opts.bracket_rel);
                     usable = ok;
-                    found
+                    parts
+                        .unwrap_or_else(|| vec![Part::Undecided(-1.0, 1.0)])
+                        .into_iter()
+                        .map(|p| {
+                            let (x1, x2) = p.ends();
+                            (piece.speed(x1), piece.speed(x2), p.kind())
+                        })
+                        .collect()
                 } else {
                     vec![(a, b, None)]
                 };
@@ -508,7 +514,7 @@ where
             let mut next = parts.into_iter().enumerate().peekable();
             for (_, b, kind) in ranges {
                 if let Some(kind) = kind {
-                    push_segment(&mut segments, Segment { hi: b, kind });
+                    push_segment(&mut segments, b, kind);
                     continue;
                 }
                 while let Some(&(i, (pa, pb))) = next.peek() {
@@ -526,7 +532,7 @@ where
                     let segs = cover(&piece, opts.bracket_rel, &mut budget);
                     spent += share - budget;
                     for s in segs {
-                        push_segment(&mut segments, s);
+                        push_segment(&mut segments, s.hi, s.kind);
                     }
                 }
             }
@@ -540,77 +546,34 @@ where
     assemble(&mut run, lo, hi, &segments, boxes)
 }
 
-/// Appends a segment, merged with the last one when of the same kind.
-fn push_segment(segments: &mut Vec<Segment>, s: Segment) {
-    match segments.last_mut() {
-        Some(last) if last.kind == s.kind => last.hi = s.hi,
-        _ => segments.push(s),
-    }
-}
-
-/// The guard's verdict on a piece, as speed ranges: certified, brackets, and `None`
-/// where it cannot decide (all of a marginal piece); and false when the model's guard
-/// degree is too high for any piece.
-fn guarded(piece: &Piece, bracket_rel: f64) -> (Vec<(f64, f64, Option<Kind>)>, bool) {
+/// The guard's parts of a piece, `None` when the guard is not tried there (a marginal
+/// piece, or a guard degree above the limit); and false when no piece of the model
+/// can have a guard (its degree is too high).
+fn guard_parts(piece: &Piece, bracket_rel: f64) -> (Option<Vec<Part>>, bool) {
     if piece.marginal {
-        return (vec![(piece.a, piece.b, None)], true);
+        return (None, true);
     }
-    let guard = match Guard::of(piece) {
-        Made::NoRoots => return (vec![(piece.a, piece.b, Some(Kind::Certified))], true),
-        Made::TooHigh => return (vec![(piece.a, piece.b, None)], false),
-        Made::Ready(g) => g,
-    };
-    let mut out: Vec<(f64, f64, Option<Kind>)> = Vec::new();
-    for part in guard.cover(piece, bracket_rel) {
-        let (x1, x2, kind) = match part {
-            Part::Certified(x1, x2) => (x1, x2, Some(Kind::Certified)),
-            Part::Bracket(x1, x2) => (x1, x2, Some(Kind::Bracket)),
-            Part::Undecided(x1, x2) => (x1, x2, None),
-        };
-        let (v1, v2) = (piece.speed(x1), piece.speed(x2));
-        match out.last_mut() {
-            Some(last) if last.2 == kind && kind != Some(Kind::Bracket) => last.1 = v2,
-            _ => out.push((v1, v2, kind)),
-        }
+    match Guard::of(piece) {
+        // No root at all: nothing crosses.
+        Made::NoRoots => (Some(vec![Part::Certified(-1.0, 1.0)]), true),
+        Made::TooHigh => (None, false),
+        Made::Ready(g) => (Some(g.cover(piece, bracket_rel)), true),
     }
-    (out, true)
 }
 
 /// The piece divided into certified parts, brackets and uncertified parts: by the
 /// one-dimensional guard where it decides, by the exclusion elsewhere.
 fn cover(piece: &Piece, bracket_rel: f64, budget: &mut usize) -> Vec<Segment> {
-    if piece.marginal {
+    let Some(parts) = guard_parts(piece, bracket_rel).0 else {
         return exclude(piece, (-1.0, 1.0), bracket_rel, budget);
-    }
-    let guard = match Guard::of(piece) {
-        // No root at all: nothing crosses.
-        Made::NoRoots => {
-            return vec![Segment {
-                hi: piece.b,
-                kind: Kind::Certified,
-            }];
-        }
-        Made::TooHigh => return exclude(piece, (-1.0, 1.0), bracket_rel, budget),
-        Made::Ready(g) => g,
     };
     let mut out: Vec<Segment> = Vec::new();
-    let mut push = |s: Segment| match out.last_mut() {
-        Some(last) if last.kind == s.kind => last.hi = s.hi,
-        _ => out.push(s),
-    };
-    for part in guard.cover(piece, bracket_rel) {
-        match part {
-            Part::Certified(_, x2) => push(Segment {
-                hi: piece.speed(x2),
-                kind: Kind::Certified,
-            }),
-            Part::Bracket(_, x2) => push(Segment {
-                hi: piece.speed(x2),
-                kind: Kind::Bracket,
-            }),
-            Part::Undecided(x1, x2) => {
-                for s in exclude(piece, (x1, x2), bracket_rel, budget) {
-                    push(s);
+    for part in parts {
+        match part.kind() {
+            Some(kind) => push_segment(&mut out, piece.speed(part.ends().1), kind),
+            None => {
+                for s in exclude(piece, part.ends(), bracket_rel, budget) {
+                    push_segment(&mut out, s.hi, s.kind);
                 }
             }
         }
