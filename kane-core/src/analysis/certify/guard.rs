@@ -33,6 +33,7 @@
 use super::ball::{Ball, determinant};
 use super::exclude::{EIGEN_ERROR, Kind};
 use super::piece::Piece;
+use crate::analysis::illinois::illinois;
 use nalgebra::{Complex, DMatrix};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -86,6 +87,48 @@ enum Verdict {
     /// Exactly one simple zero; the guard's sign at the interval's lower end.
     OneZero(i8),
     Unknown,
+}
+
+/// A guard on an interval `x = xc + h t`, `t` in `[-1, 1]`: the Bernstein
+/// coefficients (in `u = (t + 1) / 2`) of a polynomial `p` with `|g - p| <= e` there.
+#[derive(Clone, Debug)]
+struct Form {
+    beta: Vec<f64>,
+    e: f64,
+}
+
+impl Form {
+    /// The forms on `[0, u]` and `[u, 1]` of the interval (in `u`), by de Casteljau's
+    /// algorithm: the same polynomial `p` restricted, so `e` still bounds `|g - p|`,
+    /// plus the subdivision's rounding (convex combinations, each level within
+    /// `3 ε` of the largest coefficient).
+    fn split(&self, u: f64) -> (Form, Form) {
+        let n1 = self.beta.len();
+        let mut work = self.beta.clone();
+        let mut left = Vec::with_capacity(n1);
+        let mut right = vec![0.0; n1];
+        let big = self.beta.iter().fold(0.0f64, |m, b| m.max(b.abs()));
+        for level in 0..n1 {
+            left.push(work[0]);
+            right[n1 - 1 - level] = work[n1 - 1 - level];
+            for j in 0..n1 - 1 - level {
+                work[j] += u * (work[j + 1] - work[j]);
+            }
+        }
+        let e = (self.e + 4.0 * n1 as f64 * f64::EPSILON * big) * (1.0 + 4.0 * f64::EPSILON);
+        (Form { beta: left, e }, Form { beta: right, e })
+    }
+
+    /// True when the error bound is too large against the polynomial's coefficients
+    /// for the guard to decide anything (see [`NOISY`]).
+    fn noisy(&self) -> bool {
+        let big = self.beta.iter().fold(0.0f64, |m, b| m.max(b.abs()));
+        // Not `e <= NOISY big` (a NaN bound is noisy too).
+        !matches!(
+            self.e.partial_cmp(&(NOISY * big)),
+            Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+        )
+    }
 }
 
 /// Guards of a higher degree in the speed are not tried: the Bernstein collocation
@@ -376,7 +419,8 @@ impl Guard {
     /// The guards at `x` from their samples, by the modified Lagrange formula `ℓ(x) Σ
     /// w_i f_i / (x - t_i)` (backward stable: rounding within `(5N + 5) ε Σ |ℓ_i(x)
     /// f_i|`), with the samples' radii carried as `Σ |ℓ_i(x)| r_i`.
-    fn approx(&self, sampled: &Sampled, x: f64) -> [Ball; 4] {
+    /// Only the guards listed in `which` are computed (the others are left zero).
+    fn approx(&self, sampled: &Sampled, x: f64, which: &[usize]) -> [Ball; 4] {
         let f = &sampled.vals;
         let mut ell = 1.0;
         for (i, t) in self.tables.points.iter().enumerate() {
@@ -395,7 +439,7 @@ impl Guard {
             .enumerate()
         {
             let l = w / (x - t);
-            for g in 0..4 {
+            for &g in which {
                 let b = f[g][i];
                 let lc = l * b.c;
                 sum[g] += lc;
@@ -423,40 +467,44 @@ impl Guard {
         matches!(counts, [Some(a), Some(b)] if a == b)
     }
 
-    /// The verdict on an interval of a guard from its values at the interval's
-    /// Chebyshev points: the Bernstein coefficients `β` of a polynomial `p` near the
-    /// interpolant (from the inverse collocation matrix), the bound `E >= |g - p|` on
-    /// the interval from the residuals at the points (the Lebesgue constant times the
-    /// largest, radii and rounding included), then the convex-hull property (no zero
-    /// when every `β_k` has one sign beyond `E`) and monotonicity (`dp/dt >= N/2
-    /// min Δβ`, against `N^2 E` for the error by Markov's inequality).
-    fn verdict(&self, vals: &[Ball], s: &mut Scratch) -> Verdict {
+    /// A guard on an interval from its values at the interval's Chebyshev points: the
+    /// Bernstein coefficients `β` of a polynomial `p` near the interpolant (from the
+    /// inverse collocation matrix) and the bound `E >= |g - p|` on the interval from
+    /// the residuals at the points (the Lebesgue constant times the largest, radii and
+    /// rounding included); `None` when a value is not finite.
+    fn form(&self, vals: &[Ball]) -> Option<Form> {
         let n1 = self.n + 1;
         if !vals.iter().all(|b| b.c.is_finite() && b.r.is_finite()) {
-            return Verdict::Unknown;
+            return None;
         }
-        s.series.clear();
-        for i in 0..n1 {
-            let row = &self.tables.inverse[i * n1..(i + 1) * n1];
-            s.series
-                .push(row.iter().zip(vals).map(|(m, v)| m * v.c).sum());
-        }
-        let beta = &s.series;
+        let beta: Vec<f64> = (0..n1)
+            .map(|i| {
+                let row = &self.tables.inverse[i * n1..(i + 1) * n1];
+                row.iter().zip(vals).map(|(m, v)| m * v.c).sum()
+            })
+            .collect();
         let gamma = 2.0 * (n1 + 2) as f64 * f64::EPSILON;
         let mut worst: f64 = 0.0;
         for (i, v) in vals.iter().enumerate() {
             let row = &self.tables.colloc[i * n1..(i + 1) * n1];
             let (mut p, mut size) = (0.0, 0.0);
-            for (c, b) in row.iter().zip(beta) {
+            for (c, b) in row.iter().zip(&beta) {
                 p += c * b;
                 size += (c * b).abs();
             }
             worst = worst.max((v.c - p).abs() + v.r + gamma * (size + v.c.abs()));
         }
         let e = self.tables.lebesgue * worst * (1.0 + 1e-9);
-        if !e.is_finite() {
-            return Verdict::Unknown;
-        }
+        (e.is_finite() && beta.iter().all(|b| b.is_finite())).then_some(Form { beta, e })
+    }
+
+    /// The verdict on an interval from a guard's [`Form`] there: no zero when every
+    /// `β_k` has one sign beyond `E` (the convex hull), exactly one simple zero when the
+    /// ends have opposite signs beyond `E` and `p` is monotone with `dp/dt >= N/2 min
+    /// Δβ` above `N^2 E`, the bound on the error's slope by Markov's inequality (the
+    /// error `g - p` is a polynomial of degree `N` too).
+    fn decide(&self, form: &Form) -> Verdict {
+        let (beta, e) = (&form.beta, form.e);
         let (lo, hi) = beta
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), b| {
@@ -498,8 +546,18 @@ impl Guard {
         }
     }
 
+    /// The verdict on an interval from a guard's values at its Chebyshev points.
+    #[cfg(test)]
+    fn verdict(&self, vals: &[Ball]) -> Verdict {
+        self.form(vals)
+            .map_or(Verdict::Unknown, |f| self.decide(&f))
+    }
+
     /// Narrows the single zero of guard `g` in `[x1, x2]` (sign `s1` at `x1`) to a
-    /// bracket of relative width `target` (or as narrow as the balls decide).
+    /// bracket of relative width `target` (or as narrow as the balls decide): the zero
+    /// of the balls' centres by the Illinois method, confirmed by the balls' signs at
+    /// the ends of a bracket of that width around it; by bisection on the balls when
+    /// that fails.
     fn narrow(
         &self,
         piece: &Piece,
@@ -509,7 +567,19 @@ impl Guard {
         s1: i8,
         target: f64,
     ) -> (f64, f64) {
+        let at = |x: f64| self.approx(sampled, x, &[g])[g];
         let width = |lo: f64, hi: f64| piece.speed(hi) - piece.speed(lo);
+        let half = 0.5 * (piece.b - piece.a);
+        let (flo, fhi) = (at(lo).c, at(hi).c);
+        if half > 0.0 && flo.signum() as i8 == s1 && fhi.signum() as i8 == -s1 {
+            let tol = 0.45 * target * piece.speed(hi) / half;
+            let r = illinois(|x| Some(at(x).c), (lo, flo), (hi, fhi), tol, 0.0, 60);
+            let (a, b) = ((r - tol).max(lo), (r + tol).min(hi));
+            let a_ok = a == lo || at(a).sign() == s1;
+            if a_ok && a < b && (b == hi || at(b).sign() == -s1) {
+                (lo, hi) = (a, b);
+            }
+        }
         for _ in 0..200 {
             if width(lo, hi) <= target * piece.speed(hi) {
                 break;
@@ -518,7 +588,7 @@ impl Guard {
             if mid <= lo || mid >= hi {
                 break;
             }
-            let sm = self.approx(sampled, mid)[g].sign();
+            let sm = at(mid).sign();
             if sm == s1 {
                 lo = mid;
             } else if sm == -s1 {
@@ -531,7 +601,7 @@ impl Guard {
                     if q <= lo || q >= hi {
                         continue;
                     }
-                    let sq = self.approx(sampled, q)[g].sign();
+                    let sq = at(q).sign();
                     if sq == s1 {
                         lo = q;
                         moved = true;
@@ -576,45 +646,40 @@ impl Guard {
                 v.push(gi);
             }
         }
-        let mut stack = vec![(-1.0, 1.0, 0usize)];
-        let mut vals: [Vec<Ball>; 4] = Default::default();
-        while let Some((x1, x2, depth)) = stack.pop() {
-            let (xc, h) = (0.5 * (x1 + x2), 0.5 * (x2 - x1));
-            if depth == 0 {
-                vals.clone_from(&sampled.vals);
-            } else {
-                for v in &mut vals {
-                    v.clear();
-                }
-                for &t in &self.tables.points {
-                    for (v, b) in vals.iter_mut().zip(self.approx(&sampled, xc + h * t)) {
-                        v.push(b);
-                    }
-                }
-            }
+        // The forms on the whole piece from the samples; on a part, by subdivision.
+        let Some(root) = sampled
+            .vals
+            .iter()
+            .map(|v| self.form(v))
+            .collect::<Option<Vec<Form>>>()
+        else {
+            out.push(Part::Undecided(-1.0, 1.0));
+            return out;
+        };
+        let mut stack = vec![(-1.0, 1.0, 0usize, root)];
+        while let Some((x1, x2, depth, forms)) = stack.pop() {
             // The Bernstein form is in t (x = xc + h t): its first coefficient is at x1.
-            let verdicts: [Verdict; 4] = std::array::from_fn(|g| self.verdict(&vals[g], &mut s));
+            let verdicts: [Verdict; 4] = std::array::from_fn(|g| self.decide(&forms[g]));
             let speed_width = piece.speed(x2) - piece.speed(x1);
             let finest = speed_width <= FINEST * piece.speed(x2) || depth >= MAX_DEPTH;
-            let noisy = vals.iter().any(|v| {
-                let big = v.iter().map(|b| b.c.abs()).fold(0.0, f64::max);
-                !v.iter().all(|b| b.r <= NOISY * big)
-            });
             if verdicts.contains(&Verdict::Unknown) {
-                if finest || noisy {
+                if finest || forms.iter().any(Form::noisy) {
                     out.push(Part::Undecided(x1, x2));
                 } else {
                     // Split at the geometric middle of the speeds: the guards behave
                     // like powers of the speed, so both halves get equal ratios.
                     let (v1, v2) = (piece.speed(x1), piece.speed(x2));
                     let geometric = piece.coordinate((v1 * v2).sqrt());
-                    let xm = if v1 > 0.0 && v2 > 2.0 * v1 && x1 < geometric && geometric < x2 {
-                        geometric
+                    let u = if v1 > 0.0 && v2 > 2.0 * v1 && x1 < geometric && geometric < x2 {
+                        (geometric - x1) / (x2 - x1)
                     } else {
-                        xc
+                        0.5
                     };
-                    stack.push((xm, x2, depth + 1));
-                    stack.push((x1, xm, depth + 1));
+                    let xm = x1 + u * (x2 - x1);
+                    let (left, right): (Vec<Form>, Vec<Form>) =
+                        forms.iter().map(|f| f.split(u)).unzip();
+                    stack.push((xm, x2, depth + 1, right));
+                    stack.push((x1, xm, depth + 1, left));
                 }
                 continue;
             }
@@ -704,7 +769,6 @@ struct Scratch {
     coef: Vec<Ball>,
     h: Vec<Ball>,
     rows: [Vec<Ball>; 2],
-    series: Vec<f64>,
 }
 
 #[cfg(test)]
@@ -822,26 +886,49 @@ mod tests {
             err: [Vec::new(), Vec::new()],
             tables: t.clone(),
         };
-        let mut s = Scratch::default();
         let at = |f: &dyn Fn(f64) -> f64, r: f64| -> Vec<Ball> {
             t.points.iter().map(|&x| Ball::new(f(x), r)).collect()
         };
         // A positive polynomial, a simple zero (decreasing through 0.3), a double zero.
-        let v = guard.verdict(&at(&|x| 1.5 + x * x * x - 0.2 * x, 1e-12), &mut s);
+        let v = guard.verdict(&at(&|x| 1.5 + x * x * x - 0.2 * x, 1e-12));
         assert_eq!(v, Verdict::NoZero);
-        let v = guard.verdict(&at(&|x| (0.3 - x) * (2.0 + x * x), 1e-12), &mut s);
+        let v = guard.verdict(&at(&|x| (0.3 - x) * (2.0 + x * x), 1e-12));
         assert_eq!(v, Verdict::OneZero(1));
-        let v = guard.verdict(&at(&|x| (x - 0.3) * (x - 0.3), 1e-12), &mut s);
+        let v = guard.verdict(&at(&|x| (x - 0.3) * (x - 0.3), 1e-12));
         assert_eq!(v, Verdict::Unknown);
         // Radii as large as the values decide nothing.
-        let v = guard.verdict(&at(&|x| 1.5 + x, 3.0), &mut s);
+        let v = guard.verdict(&at(&|x| 1.5 + x, 3.0));
         assert_eq!(v, Verdict::Unknown);
+        // Subdivision: two simple zeros (-0.5 rising, 0.3 falling; a maximum at
+        // -0.1255 between) undecided on the whole; after a split at x = -0.3 the
+        // first is alone on the left, and splitting the right part at x = 0 leaves a
+        // part without zero and one with the second. The parts' end coefficients are
+        // the polynomial's values there.
+        let f = |x: f64| (x + 0.5) * (x - 0.3) * (x - 3.0);
+        let whole = guard.form(&at(&f, 1e-13)).unwrap();
+        assert_eq!(guard.decide(&whole), Verdict::Unknown);
+        let (left, right) = whole.split(0.35);
+        assert_eq!(guard.decide(&left), Verdict::OneZero(-1));
+        assert_eq!(guard.decide(&right), Verdict::Unknown);
+        let (middle, last) = right.split(0.3 / 1.3);
+        assert_eq!(guard.decide(&middle), Verdict::NoZero);
+        assert_eq!(guard.decide(&last), Verdict::OneZero(1));
+        for (got, want) in [
+            (left.beta[0], f(-1.0)),
+            (left.beta[n], f(-0.3)),
+            (right.beta[0], f(-0.3)),
+            (middle.beta[n], f(0.0)),
+            (last.beta[n], f(1.0)),
+        ] {
+            assert!((got - want).abs() <= 1e-12, "{got} against {want}");
+        }
+        assert!(last.e > right.e && right.e > whole.e && last.e < 1e-11);
         // Interpolation between the samples reproduces the polynomial.
         let sampled = Sampled {
             vals: std::array::from_fn(|g| at(&|x| x.powi(g as i32 + 2) - 0.1, 0.0)),
         };
         for x in [-0.93, -0.2, 0.0, 0.41, 0.999] {
-            let b = guard.approx(&sampled, x);
+            let b = guard.approx(&sampled, x, &[0, 1, 2, 3]);
             for (g, bg) in b.iter().enumerate() {
                 let want = x.powi(g as i32 + 2) - 0.1;
                 assert!(

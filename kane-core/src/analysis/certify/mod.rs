@@ -67,7 +67,6 @@ use std::f64::consts::PI;
 
 use nalgebra::{Complex, DMatrix};
 
-use super::critical::critical_speed;
 use super::error::{AnalysisError, Result};
 use super::kernel::Work;
 use super::options::{CriticalSpeedOptions, Crossing, Direction, Tolerance};
@@ -80,7 +79,7 @@ use piece::Piece;
 /// Which margin narrows a change of the verdict (stable to unstable or back).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Route {
-    /// The largest real part of the eigenvalues, as [`critical_speed`].
+    /// The largest real part of the eigenvalues, as [`critical_speed`](super::critical_speed).
     Eigenvalues,
     /// The Routh pivots of the characteristic polynomial, as [`critical_speed_routh`].
     Routh,
@@ -329,7 +328,8 @@ impl Run<'_> {
     /// The change between `x` (count `cx`) and `y` (count `cy`), narrowed.
     fn refine(&mut self, (x, cx): (f64, &Count), (y, cy): (f64, &Count)) -> Result<Crossing> {
         let (nx, ny) = (cx.above, cy.above);
-        if (nx == 0) != (ny == 0) {
+        let verdict = (nx == 0) != (ny == 0);
+        if verdict && self.opts.route == Route::Routh {
             let opts = self.opts.search(2);
             let f = &mut *self.state_at;
             let evals = &mut self.evaluations;
@@ -337,13 +337,13 @@ impl Run<'_> {
                 *evals += 1;
                 f(v)
             };
-            return match self.opts.route {
-                Route::Eigenvalues => critical_speed(counted, x, y, &opts),
-                Route::Routh => critical_speed_routh(counted, x, y, &opts),
-            };
+            return critical_speed_routh(counted, x, y, &opts);
         }
-        // A change of count among unstable roots: the margin of the k-th largest root.
-        let k = nx.max(ny);
+        // A change of the verdict: the margin of the leading root, as
+        // `critical_speed` narrows it (from the counts at the ends, not evaluated
+        // again). A change of count among unstable roots: the margin of the k-th
+        // largest root.
+        let k = if verdict { 1 } else { nx.max(ny) };
         let unstable_lo = nx >= k;
         let sample = |c: &Count| Sample {
             unstable: c.above >= k,
@@ -361,14 +361,26 @@ impl Run<'_> {
                 }
                 Ok(sample(&c))
             };
-            itp(
-                (x, sx.signed()),
-                (y, sy.signed()),
-                None,
-                unstable_lo,
-                &opts,
-                &mut f,
-            )?
+            let (mut lo, mut hi) = ((x, sx.signed()), (y, sy.signed()));
+            // On a narrow bracket the secant root of the smooth margin is accurate to
+            // second order: two evaluations a target width apart around it usually
+            // end the search (otherwise they still narrow the bracket).
+            if hi.0 - lo.0 <= SECANT * hi.0 {
+                let root = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+                let delta = 0.4 * opts.rel_tol * hi.0;
+                for v in [root - delta, root + delta] {
+                    if !(v > lo.0 && v < hi.0) {
+                        continue;
+                    }
+                    let sv = f(v)?;
+                    if sv.unstable == unstable_lo {
+                        lo = (v, sv.signed());
+                    } else {
+                        hi = (v, sv.signed());
+                    }
+                }
+            }
+            itp(lo, hi, None, unstable_lo, &opts, &mut f)?
         };
         let end = bracket.unstable_end();
         let eigenvalue = match last {
@@ -390,6 +402,10 @@ impl Run<'_> {
         })
     }
 }
+
+/// Brackets narrower than this (relative) are first tried at their margin's secant
+/// root (see [`Run::refine`]).
+const SECANT: f64 = 1e-5;
 
 /// The pieces the exclusion works on: decades across the interpolated polynomial's
 /// degree, `(b / a)^(jhi - jlo) <= 10^4`, and a ratio `b / a` of at most 8.
@@ -428,7 +444,7 @@ fn pieces(lo: f64, hi: f64, (jlo, jhi): (i32, i32), (decades, cap): (f64, f64)) 
 /// range of the speed in the characteristic polynomial's coefficients, see the
 /// module docs) is given; sampled (and reported uncertified) where it is not.
 ///
-/// Errors: as [`critical_speed`] for the interval and options;
+/// Errors: as [`critical_speed`](super::critical_speed) for the interval and options;
 /// [`AnalysisError::SpeedDegrees`] when the declared degrees do not interpolate the
 /// characteristic polynomial; errors of `state_at` and of the eigenvalue solver.
 ///
