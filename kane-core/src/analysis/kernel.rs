@@ -330,10 +330,11 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, offer: &mut dyn FnMut(Complex<f64>)) 
                 p = (rr * ss - w) / h[at(m + 1, m)] + h[at(m, m + 1)];
                 q = h[at(m + 1, m + 1)] - z - rr - ss;
                 r = h[at(m + 2, m + 1)];
-                let s = p.abs() + q.abs() + r.abs();
-                p /= s;
-                q /= s;
-                r /= s;
+                // Scaled against overflow (any scale does: only the direction counts).
+                let s = (p.abs() + q.abs() + r.abs()).recip();
+                p *= s;
+                q *= s;
+                r *= s;
                 if m == l {
                     break;
                 }
@@ -360,9 +361,10 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, offer: &mut dyn FnMut(Complex<f64>)) 
                     r = if last { 0.0 } else { h[at(k + 2, k - 1)] };
                     xk = p.abs() + q.abs() + r.abs();
                     if xk != 0.0 {
-                        p /= xk;
-                        q /= xk;
-                        r /= xk;
+                        let inv = xk.recip();
+                        p *= inv;
+                        q *= inv;
+                        r *= inv;
                     }
                 }
                 let s = sign((p * p + q * q + r * r).sqrt(), p);
@@ -377,11 +379,13 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, offer: &mut dyn FnMut(Complex<f64>)) 
                     h[at(k, k - 1)] = -s * xk;
                 }
                 p += s;
-                let xs = p / s;
-                let ys = q / s;
-                let zs = r / s;
-                q /= p;
-                r /= p;
+                let inv = s.recip();
+                let xs = p * inv;
+                let ys = q * inv;
+                let zs = r * inv;
+                let inv = p.recip();
+                q *= inv;
+                r *= inv;
                 for j in k..=e {
                     let mut pp = h[at(k, j)] + q * h[at(k + 1, j)];
                     if !last {
