@@ -60,9 +60,12 @@ pub(super) fn push_segment(out: &mut Vec<Segment>, hi: f64, kind: Kind) {
 
 /// The verdict on one box.
 enum Test {
-    Excluded,
-    /// Not excluded; the frequency half of the bound dominates: split the frequencies.
-    SplitOmega,
+    /// Excluded, with the ratio of the centre's distance to the bound (how much room
+    /// was left: a hint for the next box's width).
+    Excluded(f64),
+    /// Not excluded; the frequency half of the bound dominates: narrower frequencies,
+    /// with the same ratio (below one).
+    SplitOmega(f64),
     /// Not excluded; the speed half dominates (or the frequencies are as fine as the
     /// strip): split the speeds.
     SplitSpeed,
@@ -176,6 +179,81 @@ fn distance_to_parallelogram(
         .min(edge(p - v * k, u, h))
 }
 
+/// For one node's roots `ν_i`: `Π (sc - ν_i)`, `Σ y_i`, `Σ y_i^2` and `Σ |y_i|` with
+/// `y_i = 1 / (sc - ν_i)`, in four independent lanes (the hot loop of the exclusion:
+/// the lanes let the divisions and square roots overlap); the plain loop where a
+/// distance leaves the normal range.
+fn node_sums(
+    sc: Complex<f64>,
+    roots: &[Complex<f64>],
+) -> (Complex<f64>, Complex<f64>, Complex<f64>, f64) {
+    const L: usize = 4;
+    let (mut pr, mut pi) = ([1.0; L], [0.0; L]);
+    let (mut er, mut ei, mut qr, mut qi, mut sa) =
+        ([0.0; L], [0.0; L], [0.0; L], [0.0; L], [0.0; L]);
+    let mut normal = true;
+    let chunks = roots.chunks_exact(L);
+    let rest = chunks.remainder();
+    for ch in chunks {
+        for l in 0..L {
+            let (dr, di) = (sc.re - ch[l].re, sc.im - ch[l].im);
+            let (a, b) = (pr[l], pi[l]);
+            pr[l] = a * dr - b * di;
+            pi[l] = a * di + b * dr;
+            let d2 = dr * dr + di * di;
+            let inv = 1.0 / d2;
+            normal &= d2 >= f64::MIN_POSITIVE && inv <= f64::MAX;
+            let (yr, yi) = (dr * inv, -di * inv);
+            er[l] += yr;
+            ei[l] += yi;
+            qr[l] += yr * yr - yi * yi;
+            qi[l] += 2.0 * yr * yi;
+            sa[l] += inv.sqrt();
+        }
+    }
+    if !normal {
+        return node_sums_plain(sc, roots);
+    }
+    let mut prod = Complex::new(1.0, 0.0);
+    let mut e1 = Complex::new(0.0, 0.0);
+    let mut p2 = Complex::new(0.0, 0.0);
+    let mut s1 = 0.0;
+    for l in 0..L {
+        prod *= Complex::new(pr[l], pi[l]);
+        e1 += Complex::new(er[l], ei[l]);
+        p2 += Complex::new(qr[l], qi[l]);
+        s1 += sa[l];
+    }
+    let (p, e, q, s) = node_sums_plain(sc, rest);
+    (prod * p, e1 + e, p2 + q, s1 + s)
+}
+
+/// [`node_sums`] in one lane, guarded where a distance leaves the normal range.
+fn node_sums_plain(
+    sc: Complex<f64>,
+    roots: &[Complex<f64>],
+) -> (Complex<f64>, Complex<f64>, Complex<f64>, f64) {
+    let mut prod = Complex::new(1.0, 0.0);
+    let mut e1 = Complex::new(0.0, 0.0);
+    let mut p2 = Complex::new(0.0, 0.0);
+    let mut s1 = 0.0;
+    for z in roots {
+        let diff = sc - z;
+        prod *= diff;
+        let d2 = diff.norm_sqr();
+        let inv = d2.recip();
+        let y = Complex::new(diff.re * inv, -diff.im * inv);
+        e1 += y;
+        p2 += y * y;
+        s1 += if d2.is_finite() && d2 >= f64::MIN_POSITIVE && inv.is_finite() {
+            inv.sqrt()
+        } else {
+            y.norm()
+        };
+    }
+    (prod, e1, p2, s1)
+}
+
 fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratch) -> Test {
     let d = piece.x.len();
     let (x1, x2) = piece.strip;
@@ -191,24 +269,7 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
     let (mut size0, mut eigen0) = (0.0, 0.0);
     let mut n = 0;
     for (roots, lw) in piece.roots.iter().zip(&iv.lw) {
-        let mut prod = Complex::new(1.0, 0.0);
-        let mut e1 = Complex::new(0.0, 0.0);
-        let mut p2 = Complex::new(0.0, 0.0);
-        let mut s1 = 0.0;
-        for z in roots {
-            let diff = sc - z;
-            prod *= diff;
-            let d2 = diff.norm_sqr();
-            let inv = d2.recip();
-            let y = Complex::new(diff.re * inv, -diff.im * inv);
-            e1 += y;
-            p2 += y * y;
-            s1 += if d2.is_finite() && d2 >= f64::MIN_POSITIVE && inv.is_finite() {
-                inv.sqrt()
-            } else {
-                y.norm()
-            };
-        }
+        let (prod, e1, p2, s1) = node_sums(sc, roots);
         n = roots.len();
         let e2 = (e1 * e1 - p2) * 0.5;
         scratch.x[0].push(prod);
@@ -264,7 +325,7 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
     let floor = ulps * size0 + eigen0;
     let bound = speed_rest + omega_rest + rounding;
     if first > bound && bound.is_finite() {
-        return Test::Excluded;
+        return Test::Excluded(first / bound);
     }
     // Below the noise floor of rounding and eigenvalue errors, finer frequencies do not
     // help: only a narrower speed interval (or a bracket) does.
@@ -277,14 +338,37 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
         (speed_rest, omega_rest)
     };
     if by_omega >= by_speed && !omega_fine {
-        Test::SplitOmega
+        Test::SplitOmega(first / bound)
     } else {
         Test::SplitSpeed
     }
 }
 
-/// A speed interval still to do, with the frequency boxes not yet excluded for it.
-type Pending = (f64, f64, Vec<(f64, f64)>);
+/// A range of frequencies still to exclude, and the width of the box to try first.
+type Range = (f64, f64, f64);
+
+/// A speed interval still to do, with the frequency ranges not yet excluded for it.
+type Pending = (f64, f64, Vec<Range>);
+
+/// How much wider the next box after an excluded one may be: the square root of the
+/// room left (the frequency half of the bound grows about quadratically), at most 2.
+fn grow(ratio: f64) -> f64 {
+    if ratio.is_finite() {
+        ratio.sqrt().clamp(1.0, 2.0)
+    } else {
+        2.0
+    }
+}
+
+/// How much narrower the retry of a box that failed is: the square root of the
+/// room, at least a half and at most an eighth.
+fn shrink(ratio: f64) -> f64 {
+    if ratio.is_finite() && ratio > 0.0 {
+        ratio.sqrt().clamp(0.125, 0.5)
+    } else {
+        0.5
+    }
+}
 
 /// Speed intervals that end as brackets, at most per piece: beyond, the exclusion is
 /// at its floor over a range (a root lingering within rounding of the threshold), and
@@ -309,27 +393,49 @@ pub(super) fn exclude(
     let mut scratch = Scratch::default();
     // Speed intervals still to do, leftmost last, with the frequency boxes not yet
     // excluded for them.
-    let mut stack: Vec<Pending> = vec![(x1, x2, vec![(0.0, piece.omega)])];
+    let mut stack: Vec<Pending> = vec![(x1, x2, vec![(0.0, piece.omega, piece.omega)])];
     let mut brackets = 0;
     while let Some((x1, x2, pending)) = stack.pop() {
         let iv = interval(piece, x1, x2);
-        let mut todo = pending;
-        let mut failed = Vec::new();
+        // Each range swept upwards by boxes whose widths follow the test's margins;
+        // boxes at the noise floor (that only narrower speeds can exclude) are
+        // collected, adjacent ones merged, for the halves of the speed interval.
+        let mut failed: Vec<Range> = Vec::new();
         let mut out_of_budget = false;
-        while let Some(bx) = todo.pop() {
-            if *budget == 0 {
-                out_of_budget = true;
-                break;
-            }
-            *budget -= 1;
-            match test(piece, &iv, bx, &mut scratch) {
-                Test::Excluded => {}
-                Test::SplitOmega => {
-                    let mid = (bx.0 + bx.1) / 2.0;
-                    todo.push((bx.0, mid));
-                    todo.push((mid, bx.1));
+        'ranges: for (a, b, first) in pending {
+            let (mut w, mut step) = (a, first.min(b - a));
+            while w < b {
+                if *budget == 0 {
+                    out_of_budget = true;
+                    break 'ranges;
                 }
-                Test::SplitSpeed => failed.push(bx),
+                let mut hi = w + step;
+                if hi >= b || b - hi <= 1e-3 * step {
+                    hi = b;
+                }
+                if hi <= w {
+                    // The box is narrower than a float's step: left to the halves.
+                    failed.push((w, b, b - w));
+                    break;
+                }
+                *budget -= 1;
+                match test(piece, &iv, (w, hi), &mut scratch) {
+                    Test::Excluded(ratio) => {
+                        step = (hi - w) * grow(ratio);
+                        w = hi;
+                    }
+                    Test::SplitOmega(ratio) => step = (hi - w) * shrink(ratio),
+                    Test::SplitSpeed => {
+                        // Left to the halves of the speed interval; the next box twice
+                        // as wide (narrower frequencies would not help here).
+                        match failed.last_mut() {
+                            Some(last) if last.1 == w => last.1 = hi,
+                            _ => failed.push((w, hi, hi - w)),
+                        }
+                        step = 2.0 * (hi - w);
+                        w = hi;
+                    }
+                }
             }
         }
         let (v1, v2) = (piece.speed(x1), piece.speed(x2));
@@ -359,4 +465,38 @@ pub(super) fn exclude(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn node_sums_in_lanes_agree_with_the_plain_loop() {
+        let sc = Complex::new(0.01, 0.7);
+        let roots: Vec<Complex<f64>> = (0..11)
+            .map(|i| {
+                let t = i as f64;
+                Complex::new(-0.05 * t - 0.01, (0.37 * t).sin() * 1.3)
+            })
+            .collect();
+        for n in [0, 3, 4, 7, 11] {
+            let (p, e, q, s) = node_sums(sc, &roots[..n]);
+            let (pp, ee, qq, ss) = node_sums_plain(sc, &roots[..n]);
+            let close =
+                |a: Complex<f64>, b: Complex<f64>| (a - b).norm() <= 1e-13 * (1.0 + b.norm());
+            assert!(
+                close(p, pp) && close(e, ee) && close(q, qq),
+                "{n}: {p} {pp}"
+            );
+            assert!((s - ss).abs() <= 1e-13 * (1.0 + ss), "{n}");
+        }
+        // A root at the centre: the plain loop's sums, whose NaN makes the box's bound
+        // not finite (so the box is not excluded).
+        let mut at = roots.clone();
+        at[5] = sc;
+        let (p, _, _, s) = node_sums(sc, &at);
+        assert_eq!(p, Complex::new(0.0, 0.0));
+        assert!(s.is_nan() && node_sums_plain(sc, &at).3.is_nan());
+    }
 }

@@ -26,9 +26,12 @@
 //!   wide: the Hurwitz determinant of a stiff polynomial loses its digits to
 //!   cancellation), on standard pieces: the test bounds how much the interpolant can
 //!   vary over a box of speeds and frequencies and excludes the box when its value at
-//!   the centre is larger. Boxes that fail are split (in frequency or speed, whichever
-//!   half of the bound dominates) until every frequency of a speed interval is
-//!   excluded or the interval is narrower than [`StabilityOptions::bracket_rel`].
+//!   the centre is larger. The frequencies of a speed interval are swept upwards by
+//!   boxes whose widths follow the test's margin (wider after a box excluded with
+//!   room to spare, narrower after one that failed on its frequency terms); boxes
+//!   that fail on their speed terms, or at the noise floor, are left to the halves of
+//!   the speed interval, until every frequency is excluded or the interval is
+//!   narrower than [`StabilityOptions::bracket_rel`].
 //!   Frequencies beyond a bound from the nodes' eigenvalues need no boxes: there the
 //!   leading term dominates.
 //!
