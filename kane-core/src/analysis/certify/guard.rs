@@ -14,16 +14,19 @@
 //! from the coefficients at the nodes in midpoint-radius arithmetic that carries the
 //! eigenvalues' error allowance and every rounding (`ball.rs`), once per piece at the
 //! `N + 1` Chebyshev points; anywhere else each guard is the interpolant of those
-//! balls (with the interpolation's rounding bounded). On an interval, the guards'
-//! values at its own Chebyshev points give Bernstein coefficients `β` of a polynomial
-//! within `E` of the guard (the Lebesgue constant times the largest residual at the
-//! points). A guard has no zero there when every `β_k` has one sign beyond `E` (the
-//! convex hull), and exactly one simple zero when its ends have opposite signs beyond
-//! `E` and the differences `Δβ` keep one sign with `N/2 min |Δβ| > N^2 E` (the
-//! error's slope by Markov's inequality); that zero is then bisected on the balls to
-//! a bracket. Anything else splits the interval at its geometric middle speed, and
-//! an interval the guard cannot decide (a guard within its error over it, a double
-//! zero) is left to the two-dimensional exclusion (`exclude.rs`).
+//! balls (with the interpolation's rounding bounded). On the piece, the samples give
+//! Bernstein coefficients `β` of a polynomial within `E` of the guard (the Lebesgue
+//! constant times the largest residual at the points). A guard has no zero on an
+//! interval when every `β_k` has one sign beyond `E` (the convex hull), and exactly
+//! one simple zero when its ends have opposite signs beyond `E` and the differences
+//! `Δβ` keep one sign with `N/2 min |Δβ| > N^2 E` (the error's slope by Markov's
+//! inequality); that zero is then located by the Illinois method on the balls'
+//! centres and confirmed by the balls' signs around it (bisected on the balls where
+//! that fails) to a bracket. Anything else splits the interval at its geometric
+//! middle speed, by de Casteljau's algorithm on `β` (the same polynomial, so `E`
+//! still bounds the error, plus the subdivision's rounding), and an interval the
+//! guard cannot decide (a guard within its error over it, a double zero) is left to
+//! the two-dimensional exclusion (`exclude.rs`).
 //!
 //! The threshold is a strip `[σ1, σ2]` (it follows the spectral scale); the guards
 //! are taken at both edges, so on an interval where none vanishes the number of roots
