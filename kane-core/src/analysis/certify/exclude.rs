@@ -361,7 +361,7 @@ fn grow(ratio: f64) -> f64 {
 }
 
 /// How much narrower the retry of a box that failed is: the square root of the
-/// room, at least a half and at most an eighth.
+/// room, between an eighth and a half.
 fn shrink(ratio: f64) -> f64 {
     if ratio.is_finite() && ratio > 0.0 {
         ratio.sqrt().clamp(0.125, 0.5)
@@ -391,7 +391,7 @@ pub(super) fn exclude(
         return out;
     }
     let mut scratch = Scratch::default();
-    // Speed intervals still to do, leftmost last, with the frequency boxes not yet
+    // Speed intervals still to do, leftmost last, with the frequency ranges not yet
     // excluded for them.
     let mut stack: Vec<Pending> = vec![(x1, x2, vec![(0.0, piece.omega, piece.omega)])];
     let mut brackets = 0;

@@ -103,8 +103,9 @@ struct Form {
 impl Form {
     /// The forms on `[0, u]` and `[u, 1]` of the interval (in `u`), by de Casteljau's
     /// algorithm: the same polynomial `p` restricted, so `e` still bounds `|g - p|`,
-    /// plus the subdivision's rounding (convex combinations, each level within
-    /// `3 ε` of the largest coefficient).
+    /// plus the subdivision's rounding: each level's `a + u (b - a)` is within `5 ε`
+    /// of the largest coefficient (the difference, the product and the sum rounded),
+    /// and convex combinations carry earlier levels' errors without growth.
     fn split(&self, u: f64) -> (Form, Form) {
         let n1 = self.beta.len();
         let mut work = self.beta.clone();
@@ -118,7 +119,16 @@ impl Form {
                 work[j] += u * (work[j + 1] - work[j]);
             }
         }
-        let e = (self.e + 4.0 * n1 as f64 * f64::EPSILON * big) * (1.0 + 4.0 * f64::EPSILON);
+        // Relative rounding, and the absolute rounding of results below the normal
+        // range; a coefficient that overflowed leaves the form undecidable.
+        let e = (self.e + 6.0 * n1 as f64 * f64::EPSILON * big + TINY * (n1 * n1) as f64)
+            * (1.0 + 4.0 * f64::EPSILON);
+        let finite = |b: &Vec<f64>| b.iter().all(|x| x.is_finite());
+        let e = if finite(&left) && finite(&right) {
+            e
+        } else {
+            f64::INFINITY
+        };
         (Form { beta: left, e }, Form { beta: right, e })
     }
 
@@ -133,6 +143,10 @@ impl Form {
         )
     }
 }
+
+/// The smallest subnormal: the absolute rounding error of an operation whose result
+/// is below the normal range.
+const TINY: f64 = f64::from_bits(1);
 
 /// Guards of a higher degree in the speed are not tried: the Bernstein collocation
 /// matrix at the Chebyshev points grows ill-conditioned (about `2^N`), and models
@@ -497,7 +511,7 @@ impl Guard {
             }
             worst = worst.max((v.c - p).abs() + v.r + gamma * (size + v.c.abs()));
         }
-        let e = self.tables.lebesgue * worst * (1.0 + 1e-9);
+        let e = (self.tables.lebesgue * worst + TINY * (n1 * n1) as f64) * (1.0 + 1e-9);
         (e.is_finite() && beta.iter().all(|b| b.is_finite())).then_some(Form { beta, e })
     }
 
@@ -508,6 +522,9 @@ impl Guard {
     /// error `g - p` is a polynomial of degree `N` too).
     fn decide(&self, form: &Form) -> Verdict {
         let (beta, e) = (&form.beta, form.e);
+        if !(e.is_finite() && beta.iter().all(|b| b.is_finite())) {
+            return Verdict::Unknown;
+        }
         let (lo, hi) = beta
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), b| {
@@ -575,7 +592,9 @@ impl Guard {
         let half = 0.5 * (piece.b - piece.a);
         let (flo, fhi) = (at(lo).c, at(hi).c);
         if half > 0.0 && flo.signum() as i8 == s1 && fhi.signum() as i8 == -s1 {
-            let tol = 0.45 * target * piece.speed(hi) / half;
+            // Relative to the lowest speed of the part, so the bracket is narrow
+            // enough wherever the zero lies in it.
+            let tol = 0.45 * target * piece.speed(lo) / half;
             let r = illinois(|x| Some(at(x).c), (lo, flo), (hi, fhi), tol, 0.0, 60);
             let (a, b) = ((r - tol).max(lo), (r + tol).min(hi));
             let a_ok = a == lo || at(a).sign() == s1;
@@ -926,6 +945,20 @@ mod tests {
             assert!((got - want).abs() <= 1e-12, "{got} against {want}");
         }
         assert!(last.e > right.e && right.e > whole.e && last.e < 1e-11);
+        // A coefficient that is not finite, or one that overflows when subdivided,
+        // decides nothing (min and max would skip a NaN).
+        let nan = Form {
+            beta: vec![1.0, f64::NAN, 1.0, 1.0, 1.0, 1.0, 1.0],
+            e: 0.0,
+        };
+        assert_eq!(guard.decide(&nan), Verdict::Unknown);
+        let huge = Form {
+            beta: vec![1.7e308, -1.7e308, 1.7e308, 1.0, 1.0, 1.0, 1.0],
+            e: 0.0,
+        };
+        let (l, r) = huge.split(0.5);
+        assert!(l.e.is_infinite() && r.e.is_infinite());
+        assert_eq!(guard.decide(&l), Verdict::Unknown);
         // Interpolation between the samples reproduces the polynomial.
         let sampled = Sampled {
             vals: std::array::from_fn(|g| at(&|x| x.powi(g as i32 + 2) - 0.1, 0.0)),
@@ -938,6 +971,51 @@ mod tests {
                     (bg.c - want).abs() <= bg.r.max(1e-14) && bg.r < 1e-13,
                     "{bg:?}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn a_single_zero_is_narrowed_to_a_bracket_that_holds_it() {
+        let n = 6;
+        let t = Tables::of(n).unwrap();
+        let guard = Guard {
+            m: 2,
+            d: 7,
+            n,
+            coef: [Vec::new(), Vec::new()],
+            err: [Vec::new(), Vec::new()],
+            tables: t.clone(),
+        };
+        // Speeds 1 to 3 (x = v - 2); the zero at x = 0.3, v = 2.3; sign -1 at x = -1.
+        let piece = Piece {
+            a: 1.0,
+            b: 3.0,
+            x: Vec::new(),
+            c: Vec::new(),
+            w: Vec::new(),
+            roots: Vec::new(),
+            strip: (0.0, 0.0),
+            omega: 1.0,
+            marginal: false,
+            evaluations: 0,
+        };
+        let f = |x: f64| (x - 0.3) * (2.0 + x * x);
+        for (radius, target) in [(1e-14, 1e-6), (1e-14, 1e-12), (1e-4, 1e-6)] {
+            let sampled = Sampled {
+                vals: std::array::from_fn(|_| {
+                    t.points.iter().map(|&x| Ball::new(f(x), radius)).collect()
+                }),
+            };
+            let (lo, hi) = guard.narrow(&piece, &sampled, 0, (-1.0, 1.0), -1, target);
+            assert!(lo < 0.3 && 0.3 < hi, "{radius}: [{lo}, {hi}]");
+            let width = piece.speed(hi) - piece.speed(lo);
+            if radius < 1e-10 {
+                // The balls decide down to the target (or to a few ulps of x).
+                assert!(width <= target * piece.speed(hi) + 1e-15, "{width}");
+            } else {
+                // Radii of 1e-4 leave about 5e-5 of x undecided around the zero.
+                assert!(width < 1e-3 && width > target * piece.speed(hi), "{width}");
             }
         }
     }

@@ -21,7 +21,8 @@
 //!   midpoint-radius arithmetic (every rounding and the eigenvalues' error allowance
 //!   carried), at both edges of the threshold strip; Bernstein coefficients of their
 //!   interpolants on an interval prove "no zero" or "exactly one simple zero", which
-//!   is bisected to a bracket. One dimension only, no frequencies.
+//!   is located (Illinois on the balls' centres, confirmed by their signs) to a
+//!   bracket. One dimension only, no frequencies.
 //! * **The exclusion** (`exclude.rs`), where the guard cannot decide (its balls too
 //!   wide: the Hurwitz determinant of a stiff polynomial loses its digits to
 //!   cancellation), on standard pieces: the test bounds how much the interpolant can
@@ -368,7 +369,7 @@ impl Run<'_> {
             // On a narrow bracket the secant root of the smooth margin is accurate to
             // second order: two evaluations a target width apart around it usually
             // end the search (otherwise they still narrow the bracket).
-            if hi.0 - lo.0 <= SECANT * hi.0 {
+            if hi.0 - lo.0 <= SECANT * hi.0 && hi.0 - lo.0 > opts.rel_tol * hi.0 {
                 let root = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
                 let delta = 0.4 * opts.rel_tol * hi.0;
                 for v in [root - delta, root + delta] {
