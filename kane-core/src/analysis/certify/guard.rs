@@ -596,10 +596,18 @@ impl Guard {
             // enough wherever the zero lies in it.
             let tol = 0.45 * target * piece.speed(lo) / half;
             let r = illinois(|x| Some(at(x).c), (lo, flo), (hi, fhi), tol, 0.0, 60);
-            let (a, b) = ((r - tol).max(lo), (r + tol).min(hi));
-            let a_ok = a == lo || at(a).sign() == s1;
-            if a_ok && a < b && (b == hi || at(b).sign() == -s1) {
-                (lo, hi) = (a, b);
+            // Where the balls are too wide to decide at that distance, a wider
+            // bracket (each four times the last) is tried while it is a small part of
+            // the interval; the bisection below narrows what is confirmed further.
+            let mut t = tol;
+            while r.is_finite() && 8.0 * t < hi - lo {
+                let (a, b) = ((r - t).max(lo), (r + t).min(hi));
+                let a_ok = a == lo || at(a).sign() == s1;
+                if a_ok && a < b && (b == hi || at(b).sign() == -s1) {
+                    (lo, hi) = (a, b);
+                    break;
+                }
+                t *= 4.0;
             }
         }
         for _ in 0..200 {
