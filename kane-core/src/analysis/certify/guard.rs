@@ -904,18 +904,25 @@ mod tests {
         assert_eq!(Guard::routh_count(&balls(&c), &mut rows), None);
     }
 
-    #[test]
-    fn bernstein_verdicts() {
-        let n = 6;
-        let t = Tables::of(n).unwrap();
+    /// A guard of degree 6 with no coefficients (only its tables are used), and its
+    /// tables.
+    fn degree_six() -> (Guard, Rc<Tables>) {
+        let t = Tables::of(6).unwrap();
         let guard = Guard {
             m: 2,
             d: 7,
-            n,
+            n: 6,
             coef: [Vec::new(), Vec::new()],
             err: [Vec::new(), Vec::new()],
             tables: t.clone(),
         };
+        (guard, t)
+    }
+
+    #[test]
+    fn bernstein_verdicts() {
+        let (guard, t) = degree_six();
+        let n = guard.n;
         let at = |f: &dyn Fn(f64) -> f64, r: f64| -> Vec<Ball> {
             t.points.iter().map(|&x| Ball::new(f(x), r)).collect()
         };
@@ -985,16 +992,7 @@ mod tests {
 
     #[test]
     fn a_single_zero_is_narrowed_to_a_bracket_that_holds_it() {
-        let n = 6;
-        let t = Tables::of(n).unwrap();
-        let guard = Guard {
-            m: 2,
-            d: 7,
-            n,
-            coef: [Vec::new(), Vec::new()],
-            err: [Vec::new(), Vec::new()],
-            tables: t.clone(),
-        };
+        let (guard, t) = degree_six();
         // Speeds 1 to 3 (x = v - 2); the zero at x = 0.3, v = 2.3; sign -1 at x = -1.
         let piece = Piece {
             a: 1.0,
