@@ -202,7 +202,8 @@ fn node_sums(
             pi[l] = a * di + b * dr;
             let d2 = dr * dr + di * di;
             let inv = 1.0 / d2;
-            normal &= d2 >= f64::MIN_POSITIVE && inv <= f64::MAX;
+            // Also false for a NaN; `inv` is then at most `1 / MIN_POSITIVE`.
+            normal &= d2 >= f64::MIN_POSITIVE;
             let (yr, yi) = (dr * inv, -di * inv);
             er[l] += yr;
             ei[l] += yi;
@@ -393,6 +394,7 @@ pub(super) fn exclude(
     let mut scratch = Scratch::default();
     // Speed intervals still to do, leftmost last, with the frequency ranges not yet
     // excluded for them.
+    let end = x2;
     let mut stack: Vec<Pending> = vec![(x1, x2, vec![(0.0, piece.omega, piece.omega)])];
     let mut brackets = 0;
     while let Some((x1, x2, pending)) = stack.pop() {
@@ -439,11 +441,10 @@ pub(super) fn exclude(
             }
         }
         let (v1, v2) = (piece.speed(x1), piece.speed(x2));
+        // Giving up leaves the rest of the part, up to its end, to sampling (the
+        // intervals still on the stack lie between here and there).
         if out_of_budget {
-            push_segment(&mut out, v2, Kind::Uncertified);
-            while let Some((_, b, _)) = stack.pop() {
-                push_segment(&mut out, piece.speed(b), Kind::Uncertified);
-            }
+            push_segment(&mut out, piece.speed(end), Kind::Uncertified);
             break;
         }
         if failed.is_empty() {
@@ -451,10 +452,7 @@ pub(super) fn exclude(
         } else if v2 - v1 <= bracket_rel * v2 || (x2 - x1) <= 4.0 * f64::EPSILON {
             brackets += 1;
             if brackets > MAX_BRACKETS {
-                push_segment(&mut out, v2, Kind::Uncertified);
-                while let Some((_, b, _)) = stack.pop() {
-                    push_segment(&mut out, piece.speed(b), Kind::Uncertified);
-                }
+                push_segment(&mut out, piece.speed(end), Kind::Uncertified);
                 break;
             }
             push_segment(&mut out, v2, Kind::Bracket);

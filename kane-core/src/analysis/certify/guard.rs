@@ -111,7 +111,7 @@ impl Form {
         let mut work = self.beta.clone();
         let mut left = Vec::with_capacity(n1);
         let mut right = vec![0.0; n1];
-        let big = self.beta.iter().fold(0.0f64, |m, b| m.max(b.abs()));
+        let big = self.largest();
         for level in 0..n1 {
             left.push(work[0]);
             right[n1 - 1 - level] = work[n1 - 1 - level];
@@ -132,10 +132,15 @@ impl Form {
         (Form { beta: left, e }, Form { beta: right, e })
     }
 
+    /// The largest modulus of the coefficients.
+    fn largest(&self) -> f64 {
+        self.beta.iter().fold(0.0f64, |m, b| m.max(b.abs()))
+    }
+
     /// True when the error bound is too large against the polynomial's coefficients
     /// for the guard to decide anything (see [`NOISY`]).
     fn noisy(&self) -> bool {
-        let big = self.beta.iter().fold(0.0f64, |m, b| m.max(b.abs()));
+        let big = self.largest();
         // Not `e <= NOISY big` (a NaN bound is noisy too).
         !matches!(
             self.e.partial_cmp(&(NOISY * big)),
@@ -433,43 +438,31 @@ impl Guard {
         out
     }
 
-    /// The guards at `x` from their samples, by the modified Lagrange formula `ℓ(x) Σ
+    /// Guard `g` at `x` from its samples, by the modified Lagrange formula `ℓ(x) Σ
     /// w_i f_i / (x - t_i)` (backward stable: rounding within `(5N + 5) ε Σ |ℓ_i(x)
     /// f_i|`), with the samples' radii carried as `Σ |ℓ_i(x)| r_i`.
-    /// Only the guards listed in `which` are computed (the others are left zero).
-    fn approx(&self, sampled: &Sampled, x: f64, which: &[usize]) -> [Ball; 4] {
-        let f = &sampled.vals;
+    fn approx(&self, sampled: &Sampled, x: f64, g: usize) -> Ball {
+        let f = &sampled.vals[g];
         let mut ell = 1.0;
         for (i, t) in self.tables.points.iter().enumerate() {
             let d = x - t;
             if d == 0.0 {
-                return [f[0][i], f[1][i], f[2][i], f[3][i]];
+                return f[i];
             }
             ell *= d;
         }
-        let (mut sum, mut size, mut rad) = ([0.0; 4], [0.0; 4], [0.0; 4]);
-        for (i, (t, w)) in self
-            .tables
-            .points
-            .iter()
-            .zip(&self.tables.weights)
-            .enumerate()
-        {
+        let (mut sum, mut size, mut rad) = (0.0, 0.0, 0.0);
+        for ((t, w), b) in self.tables.points.iter().zip(&self.tables.weights).zip(f) {
             let l = w / (x - t);
-            for &g in which {
-                let b = f[g][i];
-                let lc = l * b.c;
-                sum[g] += lc;
-                size[g] += lc.abs();
-                rad[g] += l.abs() * b.r;
-            }
+            let lc = l * b.c;
+            sum += lc;
+            size += lc.abs();
+            rad += l.abs() * b.r;
         }
         let nf = (self.n + 1) as f64;
         let round = (5.0 * nf + 5.0) * f64::EPSILON * ell.abs();
         let up = 1.0 + 4.0 * nf * f64::EPSILON;
-        std::array::from_fn(|g| {
-            Ball::new(ell * sum[g], (ell.abs() * rad[g] + round * size[g]) * up)
-        })
+        Ball::new(ell * sum, (ell.abs() * rad + round * size) * up)
     }
 
     /// True when no root lies inside the strip at `x` (Routh counts at both edges
@@ -587,7 +580,7 @@ impl Guard {
         s1: i8,
         target: f64,
     ) -> (f64, f64) {
-        let at = |x: f64| self.approx(sampled, x, &[g])[g];
+        let at = |x: f64| self.approx(sampled, x, g);
         let width = |lo: f64, hi: f64| piece.speed(hi) - piece.speed(lo);
         let half = 0.5 * (piece.b - piece.a);
         let (flo, fhi) = (at(lo).c, at(hi).c);
@@ -979,8 +972,8 @@ mod tests {
             vals: std::array::from_fn(|g| at(&|x| x.powi(g as i32 + 2) - 0.1, 0.0)),
         };
         for x in [-0.93, -0.2, 0.0, 0.41, 0.999] {
-            let b = guard.approx(&sampled, x, &[0, 1, 2, 3]);
-            for (g, bg) in b.iter().enumerate() {
+            for g in 0..4 {
+                let bg = guard.approx(&sampled, x, g);
                 let want = x.powi(g as i32 + 2) - 0.1;
                 assert!(
                     (bg.c - want).abs() <= bg.r.max(1e-14) && bg.r < 1e-13,
