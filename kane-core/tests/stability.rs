@@ -341,3 +341,79 @@ fn the_guard_finds_a_real_root_through_zero_and_a_crossing_by_a_pair() {
         assert!(c.crossing.frequency_hz.abs() < 1e-6, "{c:?}");
     }
 }
+
+/// Two oscillators with nearly equal roots `a(v) ± 0.3i` and `a(v) + δ ± 0.3i` that
+/// linger near the axis over the whole range, `a(v) = κ (v - 2)` with a slow
+/// `κ`, coupled by a fixed similarity: the exclusion's products over the roots cancel,
+/// the eigenvectors keep the two apart. Crossings at `v = 2` and `v = 2 - δ / κ`.
+fn near_double_pair(kappa: f64, delta: f64) -> impl Fn(f64) -> R {
+    move |v: f64| {
+        let a1 = kappa * (v - 2.0);
+        let a2 = a1 + delta;
+        let w = 0.3;
+        let d = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                a1, -w, 0.0, 0.0, w, a1, 0.0, 0.0, 0.0, 0.0, a2, -w, 0.0, 0.0, w, a2,
+            ],
+        );
+        let s = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                1.0, 0.3, 0.2, 0.0, 0.0, 1.0, 0.5, 0.1, 0.2, 0.0, 1.0, 0.4, 0.0, 0.1, 0.0, 1.0,
+            ],
+        );
+        let si = s.clone().try_inverse().expect("regular");
+        Ok(&s * d * si)
+    }
+}
+
+#[test]
+fn nearly_equal_slow_roots_are_certified_by_their_eigenvectors() {
+    // The threshold at zero itself, so that the crossings are where the closed form
+    // puts them.
+    let exact = StabilityOptions {
+        tolerance: Tolerance::Absolute(0.0),
+        ..StabilityOptions::default()
+    };
+    let without = StabilityOptions {
+        max_eigen_tests: 0,
+        ..exact
+    };
+    let width = |s: &Stability| -> f64 {
+        s.changes
+            .iter()
+            .filter_map(|c| c.certified_bracket)
+            .map(|(a, b)| b - a)
+            .sum()
+    };
+    for (kappa, delta) in [(1e-7, 1e-8), (1e-6, 1e-9)] {
+        let model = near_double_pair(kappa, delta);
+        let s = stability(&model, Some((0, 4)), 1.0, 4.0, &exact).unwrap();
+        assert!(s.certified() && s.unresolved.is_empty(), "{s:?}");
+        assert!(s.eigen_tests > 0);
+        let want = [2.0 - delta / kappa, 2.0];
+        let got = speeds(&s);
+        assert_eq!(got.len(), 2, "{got:?}");
+        for ((c, g), w) in s.changes.iter().zip(&got).zip(want) {
+            assert!(close(*g, w, 1e-8), "{g} against {w}");
+            let (lo, hi) = c.certified_bracket.expect("certified");
+            assert!(lo <= w && w <= hi && hi - lo <= 1e-4 * hi, "[{lo}, {hi}]");
+            assert_eq!(c.crossing.direction, Direction::BecomesUnstable);
+        }
+        assert_eq!(s.changes[0].unstable_roots, (0, 2));
+        assert_eq!(s.changes[1].unstable_roots, (2, 4));
+        // The exclusion alone leaves the pair in runs of brackets several times wider
+        // (on the second case one run holding both crossings, a single change 0 -> 4).
+        let alone = stability(&model, Some((0, 4)), 1.0, 4.0, &without).unwrap();
+        assert_eq!(alone.eigen_tests, 0);
+        assert!(
+            width(&alone) > 4.0 * width(&s),
+            "{} {}",
+            width(&alone),
+            width(&s)
+        );
+    }
+}

@@ -137,7 +137,7 @@ fn third_order_tail(z: f64, ez: f64) -> f64 {
 /// overflow at a cost that dominated the exclusion); `hypot` where the squares leave
 /// the normal range.
 #[inline]
-fn modulus(z: Complex<f64>) -> f64 {
+pub(super) fn modulus(z: Complex<f64>) -> f64 {
     let m = z.re * z.re + z.im * z.im;
     if m.is_finite() && m >= f64::MIN_POSITIVE {
         m.sqrt()

@@ -998,6 +998,9 @@ mod tests {
             omega: 1.0,
             marginal: false,
             evaluations: 0,
+            matrices: None,
+            scale: 1.0,
+            jlo: 0,
         };
         let f = |x: f64| (x - 0.3) * (2.0 + x * x);
         for (radius, target) in [(1e-14, 1e-6), (1e-14, 1e-12), (1e-4, 1e-6)] {

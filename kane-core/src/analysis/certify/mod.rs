@@ -35,6 +35,12 @@
 //!   narrower than [`StabilityOptions::bracket_rel`].
 //!   Frequencies beyond a bound from the nodes' eigenvalues need no boxes: there the
 //!   leading term dominates.
+//! * **The eigenvector test** (`perturb.rs`), where the exclusion reaches its floor
+//!   (two slow, nearly equal roots near the threshold, whose product cancels): on the
+//!   parts it left uncertified and on its runs of more than four brackets, a
+//!   perturbation bound on the eigen-decomposition at a part's centre (the scaled
+//!   state matrix known on the piece from the node matrices) proves that no root
+//!   reaches the threshold anywhere on the part, or narrows the run to brackets.
 //!
 //! Either way a part ends *certified* (the number of roots above the threshold is
 //! constant there) or as a *bracket* narrower than [`StabilityOptions::bracket_rel`].
@@ -49,12 +55,17 @@
 //! an eigenvalue error of `1e-12` times the spectral scale; between nodes, the
 //! threshold is assumed to stay within a factor 2 of its range at the nodes. A check
 //! speed per piece confirms the interpolation (the declared degrees) to `1e-6`
-//! relative; a wrong claim is the typed [`AnalysisError::SpeedDegrees`].
+//! relative; a wrong claim is the typed [`AnalysisError::SpeedDegrees`]. The
+//! eigenvector test assumes in addition that the state matrix's entries have their
+//! exponents of the speed in the same range (the generator's bound guarantees it),
+//! checked the same way at the check speed (the test is not used on a piece that
+//! fails it), and allows `256 ε` relative for the rounding of each node matrix.
 //!
 //! A conservative system has roots *on* the imaginary axis over whole ranges of speed
 //! (a rolling disc above its critical speed), which no bound on moduli separates from
 //! the threshold line. Such pieces (roots within `1e-8` of the line at two nodes or
-//! more), pieces whose exclusion exhausts [`StabilityOptions::max_boxes`], and whole
+//! more), parts that exhaust [`StabilityOptions::max_boxes`] and then
+//! [`StabilityOptions::max_eigen_tests`], and whole
 //! ranges of models without degrees are scanned by sampling instead
 //! ([`StabilityOptions::fallback_samples`] per range): the [`Stability`] lists them in
 //! [`Stability::uncertified`], and the crossings found there have no certified
@@ -65,6 +76,7 @@
 mod ball;
 mod exclude;
 mod guard;
+mod perturb;
 mod piece;
 
 use std::f64::consts::PI;
@@ -107,6 +119,10 @@ pub struct StabilityOptions {
     /// pieces still to do; a piece that runs out of its share is sampled from there
     /// on and reported uncertified.
     pub max_boxes: usize,
+    /// Tests of the eigenvector bound at most per range the exclusion leaves
+    /// undecided (default 8 192); what is left then is sampled and reported
+    /// uncertified.
+    pub max_eigen_tests: usize,
     /// Samples per uncertified range, geometrically spaced (default 400).
     pub fallback_samples: usize,
     /// The margin that narrows changes of the verdict (default eigenvalues).
@@ -121,6 +137,7 @@ impl Default for StabilityOptions {
             bracket_rel: 1e-6,
             max_bisections: 200,
             max_boxes: 2_000_000,
+            max_eigen_tests: 8192,
             fallback_samples: 400,
             route: Route::Eigenvalues,
         }
@@ -225,6 +242,9 @@ pub struct Stability {
     pub evaluations: usize,
     /// Exclusion boxes tested.
     pub boxes: usize,
+    /// Parts tested by the eigenvector perturbation bound, where the exclusion reached
+    /// its floor.
+    pub eigen_tests: usize,
 }
 
 impl Stability {
@@ -488,6 +508,7 @@ where
         evaluations: 0,
     };
     let mut spent = 0;
+    let mut tests = 0;
     let mut segments: Vec<Segment> = Vec::new();
     match degrees {
         Some(deg) => {
@@ -549,7 +570,7 @@ where
                     // cannot be decided leaves the others certified.
                     let share = (opts.max_boxes - spent) / (count - i);
                     let mut budget = share;
-                    let segs = cover(&piece, opts.bracket_rel, &mut budget);
+                    let segs = cover(&piece, opts, &mut budget, &mut tests);
                     spent += share - budget;
                     for s in segs {
                         push_segment(&mut segments, s.hi, s.kind);
@@ -562,8 +583,9 @@ where
             kind: Kind::Uncertified,
         }),
     }
-    let boxes = spent;
-    assemble(&mut run, lo, hi, &segments, boxes)
+    let mut s = assemble(&mut run, lo, hi, &segments, spent)?;
+    s.eigen_tests = tests;
+    Ok(s)
 }
 
 /// The guard's parts of a piece, `None` when the guard is not tried there (a marginal
@@ -583,23 +605,92 @@ fn guard_parts(piece: &Piece, bracket_rel: f64) -> (Option<Vec<Part>>, bool) {
 
 /// The piece divided into certified parts, brackets and uncertified parts: by the
 /// one-dimensional guard where it decides, by the exclusion elsewhere.
-fn cover(piece: &Piece, bracket_rel: f64, budget: &mut usize) -> Vec<Segment> {
-    let Some(parts) = guard_parts(piece, bracket_rel).0 else {
-        return exclude(piece, (-1.0, 1.0), bracket_rel, budget);
-    };
-    let mut out: Vec<Segment> = Vec::new();
-    for part in parts {
-        match part.kind() {
-            Some(kind) => push_segment(&mut out, piece.speed(part.ends().1), kind),
-            None => {
-                for s in exclude(piece, part.ends(), bracket_rel, budget) {
-                    push_segment(&mut out, s.hi, s.kind);
+fn cover(
+    piece: &Piece,
+    opts: &StabilityOptions,
+    budget: &mut usize,
+    tests: &mut usize,
+) -> Vec<Segment> {
+    let bracket_rel = opts.bracket_rel;
+    let segments = match guard_parts(piece, bracket_rel).0 {
+        None => exclude(piece, (-1.0, 1.0), bracket_rel, budget),
+        Some(parts) => {
+            let mut out: Vec<Segment> = Vec::new();
+            for part in parts {
+                match part.kind() {
+                    Some(kind) => push_segment(&mut out, piece.speed(part.ends().1), kind),
+                    None => {
+                        for s in exclude(piece, part.ends(), bracket_rel, budget) {
+                            push_segment(&mut out, s.hi, s.kind);
+                        }
+                    }
                 }
             }
+            out
         }
+    };
+    rescue(piece, segments, opts, tests)
+}
+
+/// The parts of a piece (not marginal) where the exclusion reached its floor, tried
+/// again by the test on eigenvectors (`perturb.rs`), which keeps apart the nearly
+/// equal slow roots that defeat the exclusion: the uncertified parts, and runs of
+/// brackets wider than [`RUN`] brackets.
+fn rescue(
+    piece: &Piece,
+    segments: Vec<Segment>,
+    opts: &StabilityOptions,
+    tests: &mut usize,
+) -> Vec<Segment> {
+    let bracket_rel = opts.bracket_rel;
+    let mut from = piece.a;
+    let mut todo = Vec::with_capacity(segments.len());
+    for s in &segments {
+        let run = s.kind == Kind::Bracket && s.hi - from > RUN * bracket_rel * s.hi;
+        todo.push(run || s.kind == Kind::Uncertified);
+        from = s.hi;
+    }
+    if piece.marginal || !todo.contains(&true) {
+        return segments;
+    }
+    let Some(series) = perturb::Series::of(piece) else {
+        return segments;
+    };
+    let mut out: Vec<Segment> = Vec::new();
+    let mut from = piece.a;
+    for (s, again) in segments.into_iter().zip(todo) {
+        if again {
+            let part = (
+                piece.coordinate(from).max(-1.0),
+                piece.coordinate(s.hi).min(1.0),
+            );
+            let (found, n) =
+                perturb::sweep(piece, &series, part, bracket_rel, opts.max_eigen_tests);
+            *tests += n;
+            for f in found {
+                // What the sweep leaves uncertified stays what it was.
+                let kind = if f.kind == Kind::Uncertified {
+                    s.kind
+                } else {
+                    f.kind
+                };
+                push_segment(&mut out, f.hi, kind);
+            }
+            // The sweep ends at the part's end in piece coordinates: the segment's
+            // own end (a speed) closes it exactly.
+            if let Some(last) = out.last_mut() {
+                last.hi = s.hi;
+            }
+        } else {
+            push_segment(&mut out, s.hi, s.kind);
+        }
+        from = s.hi;
     }
     out
 }
+
+/// A run of brackets wider than this many brackets is tried again by [`rescue`].
+const RUN: f64 = 4.0;
 
 /// Counts at the segments' ends, the changes inside brackets and uncertified ranges,
 /// and the windows.
@@ -719,5 +810,6 @@ fn assemble(
         max_real: (max_lo, max_hi),
         evaluations: run.evaluations,
         boxes,
+        eigen_tests: 0,
     })
 }

@@ -59,6 +59,15 @@ pub(super) struct Piece {
     pub marginal: bool,
     /// Matrices evaluated.
     pub evaluations: usize,
+    /// The state matrices at the nodes, kept when their interpolation holds at the
+    /// check speed (the entries' exponents of the speed lie in the declared range);
+    /// `None` otherwise. For the test by eigenvectors (`perturb.rs`).
+    pub matrices: Option<Vec<DMatrix<f64>>>,
+    /// The largest spectral scale of the nodes (what `roots`, `strip` and `omega` are
+    /// normalised by).
+    pub scale: f64,
+    /// The lowest exponent of the speed (`W(v) = (v / b)^(-jlo)`).
+    pub jlo: i32,
 }
 
 impl Piece {
@@ -135,11 +144,15 @@ impl Piece {
             omega: 0.0,
             marginal: false,
             evaluations: 0,
+            matrices: None,
+            scale: 1.0,
+            jlo,
         };
         let weight = |v: f64| (v / b).powi(-jlo);
         // Raw eigenvalues and spectral scales at the nodes, then at the check speed.
         let x_check = 2.0 * 0.381_966_011_250_105_1 - 1.0;
         let mut raw: Vec<(Vec<Complex<f64>>, f64)> = Vec::with_capacity(d + 1);
+        let mut mats = Vec::with_capacity(d + 1);
         for &xk in piece.x.iter().chain([&x_check]) {
             let v = piece.speed(xk);
             let m = state_at(v)?;
@@ -147,9 +160,11 @@ impl Piece {
             let mut ev = Vec::new();
             let scale = work.eigenvalues(&m, &mut ev)?;
             raw.push((ev, scale));
+            mats.push(m);
         }
         let scale = raw.iter().map(|r| r.1).fold(0.0, f64::max);
         let scale = if scale > 0.0 { scale } else { 1.0 };
+        piece.scale = scale;
         // The verdict's threshold over the piece (between nodes the spectral scale is
         // assumed to stay within a factor 2 of the nodes' range).
         let thresholds: Vec<f64> = raw.iter().map(|r| tolerance.threshold(r.1)).collect();
@@ -209,7 +224,44 @@ impl Piece {
             });
         }
         piece.verify(x_check, weight(piece.speed(x_check)), &check, (jlo, jhi))?;
+        let at_check = mats.pop();
+        piece.matrices = at_check.and_then(|m| piece.matrices_hold(mats, x_check, &m));
         Ok(piece)
+    }
+
+    /// `W(v) = (v / b)^(-jlo)`.
+    pub fn weight(&self, v: f64) -> f64 {
+        (v / self.b).powi(-self.jlo)
+    }
+
+    /// The node matrices if their interpolation gives the matrix at the check speed
+    /// (to [`CHECK`] of the size of its terms): the entries are then taken to be
+    /// Laurent polynomials in the declared range, as the generator's degrees bound them.
+    fn matrices_hold(
+        &self,
+        mats: Vec<DMatrix<f64>>,
+        x: f64,
+        at: &DMatrix<f64>,
+    ) -> Option<Vec<DMatrix<f64>>> {
+        let mut basis = Vec::new();
+        self.basis(x, &mut basis);
+        let w = self.weight(self.speed(x));
+        let (n, m) = at.shape();
+        for j in 0..m {
+            for i in 0..n {
+                let (mut f, mut size) = (0.0, 0.0);
+                for ((l, wk), a) in basis.iter().zip(&self.w).zip(&mats) {
+                    f += l * wk * a[(i, j)];
+                    size += (l * wk * a[(i, j)]).abs();
+                }
+                let direct = w * at[(i, j)];
+                let ok = (f - direct).abs() <= CHECK * (size + direct.abs()) + f64::MIN_POSITIVE;
+                if !ok {
+                    return None;
+                }
+            }
+        }
+        Some(mats)
     }
 
     /// The interpolated `q(s, v)` and the size of its terms, `Σ_k |ℓ_k| W_k |Π|`.
