@@ -57,9 +57,10 @@
 //! speed per piece confirms the interpolation (the declared degrees) to `1e-6`
 //! relative; a wrong claim is the typed [`AnalysisError::SpeedDegrees`]. The
 //! eigenvector test assumes in addition that the state matrix's entries have their
-//! exponents of the speed in the same range (the generator's bound guarantees it),
-//! checked the same way at the check speed (the test is not used on a piece that
-//! fails it), and allows `256 ε` relative for the rounding of each node matrix.
+//! exponents of the speed in the same range (the generator's bound guarantees it) and
+//! allows `256 ε` relative for the rounding of each node matrix's entries; both are
+//! checked at the check speed against the series' own error bound (a piece that
+//! fails goes without the test).
 //!
 //! A conservative system has roots *on* the imaginary axis over whole ranges of speed
 //! (a rolling disc above its critical speed), which no bound on moduli separates from
@@ -667,6 +668,10 @@ fn rescue(
             let (found, n) =
                 perturb::sweep(piece, &series, part, bracket_rel, opts.max_eigen_tests);
             *tests += n;
+            if found.is_empty() {
+                // Nothing to sweep (a part rounded to nothing): the segment as it was.
+                push_segment(&mut out, s.hi, s.kind);
+            }
             for f in found {
                 // What the sweep leaves uncertified stays what it was.
                 let kind = if f.kind == Kind::Uncertified {

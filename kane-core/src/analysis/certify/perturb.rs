@@ -88,10 +88,12 @@ const EPS: f64 = f64::EPSILON;
 const EVALUATION: f64 = 256.0 * EPS;
 
 impl Series {
-    /// The series from the piece's node matrices; `None` when the piece holds none
-    /// (the matrix interpolation failed its check) or nothing is left after deflation.
+    /// The series from the piece's node matrices; `None` when the piece holds none,
+    /// nothing is left after deflation, or the series misses the matrix at the check
+    /// speed by more than its own error bound (the entries are then not Laurent
+    /// polynomials in the declared range, or rounded worse than allowed).
     pub fn of(piece: &Piece) -> Option<Series> {
-        let mats = piece.matrices.as_ref()?;
+        let (mats, x_check, at_check) = piece.matrices.as_ref()?;
         let n = mats.first()?.nrows();
         let d = mats.len();
         let keep = deflate(mats, n);
@@ -123,9 +125,19 @@ impl Series {
         for p in &scaled {
             abs_sum += p.abs();
         }
-        // The transform's rounding (sums of D terms, cosines of arguments up to D π), and an
-        // allowance of EVALUATION relative for each node matrix's own rounding.
-        let coeff_error = abs_sum * (((6 * d + 8) as f64 * EPS + EVALUATION) * 2.0 / d as f64);
+        // The transform's rounding (sums of D terms, cosines of arguments up to D π);
+        // an allowance of EVALUATION relative for each node matrix's own rounding, and
+        // the rounding of its weight W_k (a power |jlo|); the node's speed off its
+        // abscissa by `dx`, which moves the matrix by at most `dx Σ m^2 |c_m|`.
+        let relative = EVALUATION + f64::from(piece.jlo.unsigned_abs() + 4) * EPS;
+        let mut slope = DMatrix::zeros(r, r);
+        for (m, c) in coeffs.iter().enumerate() {
+            slope += c.abs() * derivative_bounds(m)[1];
+        }
+        let (mid, half) = ((piece.a + piece.b) / 2.0, (piece.b - piece.a) / 2.0);
+        let dx = 4.0 * EPS * (mid.abs() / half + 2.0);
+        let coeff_error = abs_sum * (((6 * d + 8) as f64 * EPS + relative) * 2.0 / d as f64)
+            + &slope * (2.0 * dx);
         let mut third = DMatrix::zeros(r, r);
         let mut errors: [DMatrix<f64>; 3] = std::array::from_fn(|_| DMatrix::zeros(r, r));
         for (m, c) in coeffs.iter().enumerate() {
@@ -138,12 +150,30 @@ impl Series {
                 errors[k] += (c.abs() * rel + &coeff_error) * bound;
             }
         }
-        Some(Series {
+        let series = Series {
             keep,
             coeffs,
             errors,
             third,
-        })
+        };
+        // The check speed: within sixteen times the bound, or the series is not used.
+        let w = piece.weight(piece.speed(*x_check));
+        let [value, ..] = series.at(*x_check);
+        let slack = &slope * dx;
+        for i in 0..r {
+            for j in 0..r {
+                let direct = w * at_check[(series.keep[i], series.keep[j])];
+                let allowed = 16.0
+                    * (series.errors[0][(i, j)] + relative * direct.abs() + slack[(i, j)])
+                    + f64::MIN_POSITIVE;
+                if (value[(i, j)] - direct).abs().partial_cmp(&allowed)
+                    != Some(std::cmp::Ordering::Less)
+                {
+                    return None;
+                }
+            }
+        }
+        Some(series)
     }
 
     /// `P(xc)`, `P'(xc)` and `P''(xc)`, to within [`Series::errors`].
@@ -229,7 +259,14 @@ fn complex_schur(
         // An eigenvalue of the block less T(m, m).
         let (a, b, d) = (t[(k, k)], t[(k, m)], t[(m, m)]);
         let half = (a - d) * 0.5;
-        let mu = half + (half * half + b * c).sqrt();
+        // The root of the discriminant on the side of `half`, without cancellation.
+        let root = (half * half + b * c).sqrt();
+        let root = if (half.conj() * root).re < 0.0 {
+            -root
+        } else {
+            root
+        };
+        let mu = half + root;
         let r = mu.norm().hypot(c.norm());
         if !(r > 0.0 && r.is_finite()) {
             continue;
@@ -366,7 +403,9 @@ fn modulus(m: &DMatrix<Complex<f64>>) -> DMatrix<f64> {
 /// (below [`PASS`]: no root crosses the threshold there), infinite when a root is on
 /// the strip at the centre or the decomposition fails.
 fn test(piece: &Piece, series: &Series, (x1, x2): (f64, f64)) -> f64 {
-    let (xc, h) = ((x1 + x2) / 2.0, (x2 - x1) / 2.0);
+    // Half-width about the rounded centre, rounded up.
+    let xc = (x1 + x2) / 2.0;
+    let h = (x2 - xc).max(xc - x1) * (1.0 + 2.0 * EPS);
     let [p0, p1, p2] = series.at(xc);
     let [e0, e1, e2] = &series.errors;
     let Some((x, lambda, y)) = decompose(&p0) else {
@@ -391,7 +430,9 @@ fn test(piece: &Piece, series: &Series, (x1, x2): (f64, f64)) -> f64 {
         } else {
             0.0
         };
-        let m = dist - h * g[(i, i)].re.abs();
+        let drift = h * g[(i, i)].re.abs();
+        // Less the rounding of the distance and the drift.
+        let m = dist - drift - 4.0 * EPS * (l.re.abs() + strip.1.abs() + drift);
         if m.is_nan() || m <= 0.0 {
             return f64::INFINITY;
         }
@@ -458,14 +499,15 @@ pub(super) fn sweep(
             break;
         }
         // A part is never narrower than a bracket: `v2 - v1 = bracket_rel v2`.
+        // (At least a few ulps, should rounding put the bracket's end at `x`.)
         let narrowest = piece
             .coordinate(piece.speed(x) / (1.0 - bracket_rel))
+            .max(x + 8.0 * EPS)
             .min(x2);
         let mut hi = (x + step).max(narrowest).min(x2);
-        if x2 - hi <= 1e-3 * (hi - x) {
-            hi = x2;
-        }
-        if hi <= x {
+        // A sliver left at the end joins this part, unless the part is a bracket
+        // (which must stay one: the sliver then comes next, as a bracket too).
+        if hi > narrowest && x2 - hi <= 1e-3 * (hi - x) {
             hi = x2;
         }
         let at_floor = hi <= narrowest;
@@ -612,6 +654,38 @@ mod tests {
         let z = &y * &x - DMatrix::identity(4, 4);
         assert!(res.iter().all(|v| v.norm() < 1e-12), "{res}");
         assert!(z.iter().all(|v| v.norm() < 1e-9), "{z}");
+    }
+
+    #[test]
+    fn entries_outside_the_declared_range_disable_the_series() {
+        // Upper triangular: the characteristic polynomial (s - a)(s - d) is in the
+        // declared range, the coupling v^5 is not.
+        let mut f = |v: f64| {
+            Ok(DMatrix::from_row_slice(
+                2,
+                2,
+                &[-1.0 - 0.1 * v, v.powi(5), 0.0, -2.0 + 0.1 * v],
+            ))
+        };
+        let piece = Piece::build(
+            &mut f,
+            (1.0, 2.0),
+            (0, 2),
+            Tolerance::default(),
+            &mut Work::new(),
+        )
+        .expect("the characteristic polynomial interpolates");
+        assert!(Series::of(&piece).is_none());
+        // Declared wide enough, the same matrix gives a series.
+        let piece = Piece::build(
+            &mut f,
+            (1.0, 2.0),
+            (0, 5),
+            Tolerance::default(),
+            &mut Work::new(),
+        )
+        .expect("piece");
+        assert!(Series::of(&piece).is_some());
     }
 
     #[test]

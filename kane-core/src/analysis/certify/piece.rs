@@ -59,10 +59,10 @@ pub(super) struct Piece {
     pub marginal: bool,
     /// Matrices evaluated.
     pub evaluations: usize,
-    /// The state matrices at the nodes, kept when their interpolation holds at the
-    /// check speed (the entries' exponents of the speed lie in the declared range);
-    /// `None` otherwise. For the test by eigenvectors (`perturb.rs`).
-    pub matrices: Option<Vec<DMatrix<f64>>>,
+    /// The state matrices at the nodes, and the check coordinate with the matrix
+    /// there, for the test by eigenvectors (`perturb.rs`, which checks its series
+    /// against the latter); `None` in a piece built by hand for a test.
+    pub matrices: Option<(Vec<DMatrix<f64>>, f64, DMatrix<f64>)>,
     /// The largest spectral scale of the nodes (what `roots`, `strip` and `omega` are
     /// normalised by).
     pub scale: f64,
@@ -224,44 +224,13 @@ impl Piece {
             });
         }
         piece.verify(x_check, weight(piece.speed(x_check)), &check, (jlo, jhi))?;
-        let at_check = mats.pop();
-        piece.matrices = at_check.and_then(|m| piece.matrices_hold(mats, x_check, &m));
+        piece.matrices = mats.pop().map(|m| (mats, x_check, m));
         Ok(piece)
     }
 
     /// `W(v) = (v / b)^(-jlo)`.
     pub fn weight(&self, v: f64) -> f64 {
         (v / self.b).powi(-self.jlo)
-    }
-
-    /// The node matrices if their interpolation gives the matrix at the check speed
-    /// (to [`CHECK`] of the size of its terms): the entries are then taken to be
-    /// Laurent polynomials in the declared range, as the generator's degrees bound them.
-    fn matrices_hold(
-        &self,
-        mats: Vec<DMatrix<f64>>,
-        x: f64,
-        at: &DMatrix<f64>,
-    ) -> Option<Vec<DMatrix<f64>>> {
-        let mut basis = Vec::new();
-        self.basis(x, &mut basis);
-        let w = self.weight(self.speed(x));
-        let (n, m) = at.shape();
-        for j in 0..m {
-            for i in 0..n {
-                let (mut f, mut size) = (0.0, 0.0);
-                for ((l, wk), a) in basis.iter().zip(&self.w).zip(&mats) {
-                    f += l * wk * a[(i, j)];
-                    size += (l * wk * a[(i, j)]).abs();
-                }
-                let direct = w * at[(i, j)];
-                let ok = (f - direct).abs() <= CHECK * (size + direct.abs()) + f64::MIN_POSITIVE;
-                if !ok {
-                    return None;
-                }
-            }
-        }
-        Some(mats)
     }
 
     /// The interpolated `q(s, v)` and the size of its terms, `Σ_k |ℓ_k| W_k |Π|`.
