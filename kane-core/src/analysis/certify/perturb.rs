@@ -667,25 +667,18 @@ mod tests {
                 &[-1.0 - 0.1 * v, v.powi(5), 0.0, -2.0 + 0.1 * v],
             ))
         };
-        let piece = Piece::build(
-            &mut f,
-            (1.0, 2.0),
-            (0, 2),
-            Tolerance::default(),
-            &mut Work::new(),
-        )
-        .expect("the characteristic polynomial interpolates");
-        assert!(Series::of(&piece).is_none());
         // Declared wide enough, the same matrix gives a series.
-        let piece = Piece::build(
-            &mut f,
-            (1.0, 2.0),
-            (0, 5),
-            Tolerance::default(),
-            &mut Work::new(),
-        )
-        .expect("piece");
-        assert!(Series::of(&piece).is_some());
+        for (hi, usable) in [(2, false), (5, true)] {
+            let piece = Piece::build(
+                &mut f,
+                (1.0, 2.0),
+                (0, hi),
+                Tolerance::default(),
+                &mut Work::new(),
+            )
+            .expect("the characteristic polynomial interpolates");
+            assert_eq!(Series::of(&piece).is_some(), usable, "({hi})");
+        }
     }
 
     #[test]
