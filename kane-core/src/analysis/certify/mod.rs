@@ -584,9 +584,7 @@ where
             kind: Kind::Uncertified,
         }),
     }
-    let mut s = assemble(&mut run, lo, hi, &segments, spent)?;
-    s.eigen_tests = tests;
-    Ok(s)
+    assemble(&mut run, lo, hi, &segments, (spent, tests))
 }
 
 /// The guard's parts of a piece, `None` when the guard is not tried there (a marginal
@@ -644,29 +642,29 @@ fn rescue(
     tests: &mut usize,
 ) -> Vec<Segment> {
     let bracket_rel = opts.bracket_rel;
-    let mut from = piece.a;
-    let mut todo = Vec::with_capacity(segments.len());
-    for s in &segments {
-        let run = s.kind == Kind::Bracket && s.hi - from > RUN * bracket_rel * s.hi;
-        todo.push(run || s.kind == Kind::Uncertified);
-        from = s.hi;
-    }
-    if piece.marginal || !todo.contains(&true) {
+    if piece.marginal {
         return segments;
     }
-    let Some(series) = perturb::Series::of(piece) else {
-        return segments;
-    };
+    // Built when first needed; `None` inside when the piece cannot have it.
+    let mut series: Option<Option<perturb::Series>> = None;
     let mut out: Vec<Segment> = Vec::new();
     let mut from = piece.a;
-    for (s, again) in segments.into_iter().zip(todo) {
-        if again {
+    for s in segments {
+        let run = s.kind == Kind::Bracket && s.hi - from > RUN * bracket_rel * s.hi;
+        let again = run || s.kind == Kind::Uncertified;
+        let built = if again {
+            series
+                .get_or_insert_with(|| perturb::Series::of(piece))
+                .as_ref()
+        } else {
+            None
+        };
+        if let Some(series) = built {
             let part = (
                 piece.coordinate(from).max(-1.0),
                 piece.coordinate(s.hi).min(1.0),
             );
-            let (found, n) =
-                perturb::sweep(piece, &series, part, bracket_rel, opts.max_eigen_tests);
+            let (found, n) = perturb::sweep(piece, series, part, bracket_rel, opts.max_eigen_tests);
             *tests += n;
             if found.is_empty() {
                 // Nothing to sweep (a part rounded to nothing): the segment as it was.
@@ -698,13 +696,13 @@ fn rescue(
 const RUN: f64 = 4.0;
 
 /// Counts at the segments' ends, the changes inside brackets and uncertified ranges,
-/// and the windows.
+/// and the windows; `(boxes, eigen_tests)` as spent on the segments.
 fn assemble(
     run: &mut Run<'_>,
     lo: f64,
     hi: f64,
     segments: &[Segment],
-    boxes: usize,
+    (boxes, eigen_tests): (usize, usize),
 ) -> Result<Stability> {
     let mut changes: Vec<Change> = Vec::new();
     let mut uncertified: Vec<(f64, f64)> = Vec::new();
@@ -815,6 +813,6 @@ fn assemble(
         max_real: (max_lo, max_hi),
         evaluations: run.evaluations,
         boxes,
-        eigen_tests: 0,
+        eigen_tests,
     })
 }

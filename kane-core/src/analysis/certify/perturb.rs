@@ -68,16 +68,12 @@ pub(super) struct Series {
     third: DMatrix<f64>,
 }
 
-/// `max_[-1,1] |T_m^(k)| = T_m^(k)(1)` for `k = 0, 1, 2`: `1`, `m^2`, `m^2 (m^2 - 1) / 3`.
-fn derivative_bounds(m: usize) -> [f64; 3] {
+/// `max_[-1,1] |T_m^(k)| = T_m^(k)(1)` for `k = 0 .. 3`: `1`, `m^2`,
+/// `m^2 (m^2 - 1) / 3`, `m^2 (m^2 - 1) (m^2 - 4) / 15`.
+fn derivative_bounds(m: usize) -> [f64; 4] {
     let m2 = (m * m) as f64;
-    [1.0, m2, m2 * (m2 - 1.0) / 3.0]
-}
-
-/// `max_[-1,1] |T_m'''| = T_m'''(1) = m^2 (m^2 - 1) (m^2 - 4) / 15`.
-fn third_derivative_bound(m: usize) -> f64 {
-    let m2 = (m * m) as f64;
-    m2 * (m2 - 1.0) * (m2 - 4.0) / 15.0
+    let second = m2 * (m2 - 1.0) / 3.0;
+    [1.0, m2, second, second * (m2 - 4.0) / 5.0]
 }
 
 /// Machine epsilon.
@@ -130,9 +126,10 @@ impl Series {
         // the rounding of its weight W_k (a power |jlo|); the node's speed off its
         // abscissa by `dx`, which moves the matrix by at most `dx Σ m^2 |c_m|`.
         let relative = EVALUATION + f64::from(piece.jlo.unsigned_abs() + 4) * EPS;
+        let moduli: Vec<DMatrix<f64>> = coeffs.iter().map(|c| c.abs()).collect();
         let mut slope = DMatrix::zeros(r, r);
-        for (m, c) in coeffs.iter().enumerate() {
-            slope += c.abs() * derivative_bounds(m)[1];
+        for (m, c) in moduli.iter().enumerate() {
+            slope += c * derivative_bounds(m)[1];
         }
         let (mid, half) = ((piece.a + piece.b) / 2.0, (piece.b - piece.a) / 2.0);
         let dx = 4.0 * EPS * (mid.abs() / half + 2.0);
@@ -140,14 +137,14 @@ impl Series {
             + &slope * (2.0 * dx);
         let mut third = DMatrix::zeros(r, r);
         let mut errors: [DMatrix<f64>; 3] = std::array::from_fn(|_| DMatrix::zeros(r, r));
-        for (m, c) in coeffs.iter().enumerate() {
-            let t3 = third_derivative_bound(m);
-            third += (c.abs() + &coeff_error) * t3;
+        for (m, c) in moduli.iter().enumerate() {
+            let [b0, b1, b2, b3] = derivative_bounds(m);
+            third += (c + &coeff_error) * b3;
             // The recurrence's rounding grows with m (relative 4 m^2 ε at most for
             // these orders), the sum's with D.
             let rel = (4 * m * m + 2 * d + 8) as f64 * EPS;
-            for (k, bound) in derivative_bounds(m).into_iter().enumerate() {
-                errors[k] += (c.abs() * rel + &coeff_error) * bound;
+            for (error, bound) in errors.iter_mut().zip([b0, b1, b2]) {
+                *error += (c * rel + &coeff_error) * bound;
             }
         }
         let series = Series {

@@ -148,7 +148,6 @@ impl Piece {
             scale: 1.0,
             jlo,
         };
-        let weight = |v: f64| (v / b).powi(-jlo);
         // Raw eigenvalues and spectral scales at the nodes, then at the check speed.
         let x_check = 2.0 * 0.381_966_011_250_105_1 - 1.0;
         let mut raw: Vec<(Vec<Complex<f64>>, f64)> = Vec::with_capacity(d + 1);
@@ -192,7 +191,11 @@ impl Piece {
             .collect();
         let check = deflated.pop().unwrap_or_default();
         piece.roots = deflated;
-        piece.w = piece.x.iter().map(|&xk| weight(piece.speed(xk))).collect();
+        piece.w = piece
+            .x
+            .iter()
+            .map(|&xk| piece.weight(piece.speed(xk)))
+            .collect();
         let near_line = piece
             .roots
             .iter()
@@ -223,7 +226,12 @@ impl Piece {
                 what: format!("eigenvalue bound over the speeds [{a}, {b}]"),
             });
         }
-        piece.verify(x_check, weight(piece.speed(x_check)), &check, (jlo, jhi))?;
+        piece.verify(
+            x_check,
+            piece.weight(piece.speed(x_check)),
+            &check,
+            (jlo, jhi),
+        )?;
         piece.matrices = mats.pop().map(|m| (mats, x_check, m));
         Ok(piece)
     }
