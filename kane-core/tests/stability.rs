@@ -374,8 +374,10 @@ fn near_double_pair(kappa: f64, delta: f64) -> impl Fn(f64) -> R {
 fn nearly_equal_slow_roots_are_certified_by_their_eigenvectors() {
     // The threshold at zero itself, so that the crossings are where the closed form
     // puts them.
+    // The root inclusion off: this is the eigenvector test's case.
     let exact = StabilityOptions {
         tolerance: Tolerance::Absolute(0.0),
+        max_inclusion_tests: 0,
         ..StabilityOptions::default()
     };
     let without = StabilityOptions {
@@ -415,5 +417,42 @@ fn nearly_equal_slow_roots_are_certified_by_their_eigenvectors() {
             width(&alone),
             width(&s)
         );
+    }
+}
+
+#[test]
+fn nearly_equal_slow_roots_are_certified_by_root_inclusion() {
+    // The same pairs, now with the root inclusion before the exclusion: every speed
+    // certified with the crossings at their closed-form speeds, in brackets as narrow
+    // as the eigenvector test's, and about as many exclusion boxes as the exclusion
+    // needs alone at most (none where the inclusion decides).
+    let exact = StabilityOptions {
+        tolerance: Tolerance::Absolute(0.0),
+        ..StabilityOptions::default()
+    };
+    let alone = StabilityOptions {
+        max_inclusion_tests: 0,
+        max_eigen_tests: 0,
+        ..exact
+    };
+    for (kappa, delta) in [(1e-7, 1e-8), (1e-6, 1e-9), (1e-3, 1e-6)] {
+        let model = near_double_pair(kappa, delta);
+        let s = stability(&model, Some((0, 4)), 1.0, 4.0, &exact).unwrap();
+        assert!(s.certified() && s.unresolved.is_empty(), "{s:?}");
+        assert!(s.inclusion_tests > 0);
+        let want = [2.0 - delta / kappa, 2.0];
+        let got = speeds(&s);
+        assert_eq!(got.len(), 2, "{got:?}");
+        for ((c, g), w) in s.changes.iter().zip(&got).zip(want) {
+            assert!(close(*g, w, 1e-8), "{g} against {w}");
+            let (lo, hi) = c.certified_bracket.expect("certified");
+            assert!(lo <= w && w <= hi && hi - lo <= 1e-4 * hi, "[{lo}, {hi}]");
+        }
+        let boxes = stability(&model, Some((0, 4)), 1.0, 4.0, &alone)
+            .unwrap()
+            .boxes;
+        // Where the inclusion is at its floor it hands the part on in two stretches
+        // at most, so the exclusion does about the work it does alone.
+        assert!(4 * s.boxes <= 5 * boxes, "{} > {boxes}", s.boxes);
     }
 }

@@ -72,16 +72,16 @@ enum Test {
 }
 
 /// Per-interval data: the Taylor coefficients of the Lagrange basis at the centre.
-struct Interval {
+pub(super) struct Interval {
     /// `T_km W_k`, row-major (`k * D + m`).
-    tw: Vec<f64>,
+    pub tw: Vec<f64>,
     /// `L_k W_k`.
-    lw: Vec<f64>,
+    pub lw: Vec<f64>,
     /// Powers `h^m`.
-    hm: Vec<f64>,
+    pub hm: Vec<f64>,
 }
 
-fn interval(piece: &Piece, x1: f64, x2: f64) -> Interval {
+pub(super) fn interval(piece: &Piece, x1: f64, x2: f64) -> Interval {
     let (xc, h) = ((x1 + x2) / 2.0, (x2 - x1) / 2.0);
     let d = piece.x.len();
     let mut tw = vec![0.0; d * d];

@@ -12,7 +12,7 @@
 //! interpolation of `(v / b)^(-jlo) p`). A root crosses the threshold line
 //! `Re s = σ` (the verdict's threshold of [`Tolerance`]) at some speed of an interval
 //! only if the interpolant vanishes somewhere on that line for some speed of the
-//! interval. Two tests decide that:
+//! interval. These tests decide that:
 //!
 //! * **The guard** (`guard.rs`), tried first on wide pieces: a root reaches the line
 //!   only where the shifted polynomial's constant term or its Hurwitz determinant
@@ -23,9 +23,15 @@
 //!   interpolants on an interval prove "no zero" or "exactly one simple zero", which
 //!   is located (Illinois on the balls' centres, confirmed by their signs) to a
 //!   bracket. One dimension only, no frequencies.
-//! * **The exclusion** (`exclude.rs`), where the guard cannot decide (its balls too
-//!   wide: the Hurwitz determinant of a stiff polynomial loses its digits to
-//!   cancellation), on standard pieces: the test bounds how much the interpolant can
+//! * **The root inclusion** (`include.rs`, with `coefficients.rs` and `product.rs`),
+//!   where the guard cannot decide (its balls too wide: the Hurwitz determinant of a
+//!   stiff polynomial loses its digits to cancellation), on standard pieces: from
+//!   approximations of the roots, Weierstrass's corrections and Gerschgorin's theorem
+//!   prove that no root enters the threshold strip over an interval of speeds, `n`
+//!   evaluations per interval and none over frequencies.
+//! * **The exclusion** (`exclude.rs`), where the inclusion keeps failing (at its
+//!   floor, the eigenvalues' allowance against an interpolation that cancels many
+//!   decades): the test bounds how much the interpolant can
 //!   vary over a box of speeds and frequencies and excludes the box when its value at
 //!   the centre is larger. The frequencies of a speed interval are swept upwards by
 //!   boxes whose widths follow the test's margin (wider after a box excluded with
@@ -75,10 +81,13 @@
 //! [`LinearModel::speed_degrees`]: https://docs.rs/kane
 
 mod ball;
+mod coefficients;
 mod exclude;
 mod guard;
+mod include;
 mod perturb;
 mod piece;
+mod product;
 
 use std::f64::consts::PI;
 
@@ -120,6 +129,10 @@ pub struct StabilityOptions {
     /// pieces still to do; a piece that runs out of its share is sampled from there
     /// on and reported uncertified.
     pub max_boxes: usize,
+    /// Tests of the root inclusion at most per part the guard leaves undecided
+    /// (default 4 096; 0 turns the inclusion off); what is left then goes to the
+    /// exclusion.
+    pub max_inclusion_tests: usize,
     /// Tests of the eigenvector bound at most per range the exclusion leaves
     /// undecided (default 8 192); what is left then is sampled and reported
     /// uncertified.
@@ -138,6 +151,7 @@ impl Default for StabilityOptions {
             bracket_rel: 1e-6,
             max_bisections: 200,
             max_boxes: 2_000_000,
+            max_inclusion_tests: 4096,
             max_eigen_tests: 8192,
             fallback_samples: 400,
             route: Route::Eigenvalues,
@@ -243,6 +257,8 @@ pub struct Stability {
     pub evaluations: usize,
     /// Exclusion boxes tested.
     pub boxes: usize,
+    /// Intervals of speed tested by the root inclusion.
+    pub inclusion_tests: usize,
     /// Parts tested by the eigenvector perturbation bound, where the exclusion reached
     /// its floor.
     pub eigen_tests: usize,
@@ -508,8 +524,7 @@ where
         opts: *opts,
         evaluations: 0,
     };
-    let mut spent = 0;
-    let mut tests = 0;
+    let mut spent = Spent::default();
     let mut segments: Vec<Segment> = Vec::new();
     match degrees {
         Some(deg) => {
@@ -569,10 +584,10 @@ where
                     run.evaluations += piece.evaluations;
                     // Each piece gets an equal share of what is left, so one piece that
                     // cannot be decided leaves the others certified.
-                    let share = (opts.max_boxes - spent) / (count - i);
+                    let share = (opts.max_boxes - spent.boxes) / (count - i);
                     let mut budget = share;
-                    let segs = cover(&piece, opts, &mut budget, &mut tests);
-                    spent += share - budget;
+                    let segs = cover(&piece, opts, &mut budget, &mut spent);
+                    spent.boxes += share - budget;
                     for s in segs {
                         push_segment(&mut segments, s.hi, s.kind);
                     }
@@ -584,7 +599,7 @@ where
             kind: Kind::Uncertified,
         }),
     }
-    assemble(&mut run, lo, hi, &segments, (spent, tests))
+    assemble(&mut run, lo, hi, &segments, spent)
 }
 
 /// The guard's parts of a piece, `None` when the guard is not tried there (a marginal
@@ -602,33 +617,79 @@ fn guard_parts(piece: &Piece, bracket_rel: f64) -> (Option<Vec<Part>>, bool) {
     }
 }
 
+/// Tests spent on one call, by kind.
+#[derive(Clone, Copy, Default)]
+struct Spent {
+    /// Exclusion boxes.
+    boxes: usize,
+    /// Root-inclusion tests.
+    inclusions: usize,
+    /// Eigenvector tests.
+    eigen_tests: usize,
+}
+
 /// The piece divided into certified parts, brackets and uncertified parts: by the
-/// one-dimensional guard where it decides, by the exclusion elsewhere.
+/// one-dimensional guard where it decides, by the root inclusion where it does not,
+/// by the exclusion where the inclusion reaches its floor.
 fn cover(
     piece: &Piece,
     opts: &StabilityOptions,
     budget: &mut usize,
-    tests: &mut usize,
+    spent: &mut Spent,
 ) -> Vec<Segment> {
     let bracket_rel = opts.bracket_rel;
-    let segments = match guard_parts(piece, bracket_rel).0 {
-        None => exclude(piece, (-1.0, 1.0), bracket_rel, budget),
-        Some(parts) => {
-            let mut out: Vec<Segment> = Vec::new();
-            for part in parts {
-                match part.kind() {
-                    Some(kind) => push_segment(&mut out, piece.speed(part.ends().1), kind),
-                    None => {
-                        for s in exclude(piece, part.ends(), bracket_rel, budget) {
-                            push_segment(&mut out, s.hi, s.kind);
-                        }
-                    }
-                }
-            }
-            out
+    let parts = guard_parts(piece, bracket_rel)
+        .0
+        .unwrap_or_else(|| vec![Part::Undecided(-1.0, 1.0)]);
+    // Built when first needed; `None` inside when the piece cannot have it.
+    let mut inclusion: Option<Option<coefficients::Coefficients>> = None;
+    let mut out: Vec<Segment> = Vec::new();
+    for part in parts {
+        if let Some(kind) = part.kind() {
+            push_segment(&mut out, piece.speed(part.ends().1), kind);
+            continue;
         }
-    };
-    rescue(piece, segments, opts, tests)
+        if piece.marginal {
+            for s in exclude(piece, part.ends(), bracket_rel, budget) {
+                push_segment(&mut out, s.hi, s.kind);
+            }
+            continue;
+        }
+        if piece.roots.iter().all(Vec::is_empty) {
+            // No roots (every one a structural zero): nothing crosses.
+            push_segment(&mut out, piece.speed(part.ends().1), Kind::Certified);
+            continue;
+        }
+        let built = inclusion
+            .get_or_insert_with(|| coefficients::Coefficients::of(piece))
+            .as_ref();
+        let Some(inc) = built else {
+            for s in exclude(piece, part.ends(), bracket_rel, budget) {
+                push_segment(&mut out, s.hi, s.kind);
+            }
+            continue;
+        };
+        let (found, n) = include::sweep(
+            piece,
+            inc,
+            part.ends(),
+            bracket_rel,
+            opts.max_inclusion_tests,
+        );
+        spent.inclusions += n;
+        let mut from = part.ends().0;
+        for (x, kind) in found {
+            if kind == Kind::Uncertified {
+                for s in exclude(piece, (from, x), bracket_rel, budget) {
+                    push_segment(&mut out, s.hi, s.kind);
+                }
+            } else {
+                push_segment(&mut out, piece.speed(x), kind);
+            }
+            from = x;
+        }
+    }
+    rescue(piece, out, opts, &mut spent.eigen_tests)
 }
 
 /// The parts of a piece (not marginal) where the exclusion reached its floor, tried
@@ -696,13 +757,13 @@ fn rescue(
 const RUN: f64 = 4.0;
 
 /// Counts at the segments' ends, the changes inside brackets and uncertified ranges,
-/// and the windows; `(boxes, eigen_tests)` as spent on the segments.
+/// and the windows; with the tests spent on the segments.
 fn assemble(
     run: &mut Run<'_>,
     lo: f64,
     hi: f64,
     segments: &[Segment],
-    (boxes, eigen_tests): (usize, usize),
+    spent: Spent,
 ) -> Result<Stability> {
     let mut changes: Vec<Change> = Vec::new();
     let mut uncertified: Vec<(f64, f64)> = Vec::new();
@@ -812,7 +873,8 @@ fn assemble(
         unresolved,
         max_real: (max_lo, max_hi),
         evaluations: run.evaluations,
-        boxes,
-        eigen_tests,
+        boxes: spent.boxes,
+        inclusion_tests: spent.inclusions,
+        eigen_tests: spent.eigen_tests,
     })
 }
