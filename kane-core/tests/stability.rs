@@ -370,6 +370,23 @@ fn near_double_pair(kappa: f64, delta: f64) -> impl Fn(f64) -> R {
     }
 }
 
+/// Every speed certified, and the pair's two crossings at their closed-form speeds,
+/// destabilising, in certified brackets narrower than `1e-4` relative.
+fn assert_pair_crossings(s: &Stability, kappa: f64, delta: f64) {
+    assert!(s.certified() && s.unresolved.is_empty(), "{s:?}");
+    let want = [2.0 - delta / kappa, 2.0];
+    let got = speeds(s);
+    assert_eq!(got.len(), 2, "{got:?}");
+    for ((c, g), w) in s.changes.iter().zip(&got).zip(want) {
+        assert!(close(*g, w, 1e-8), "{g} against {w}");
+        let (lo, hi) = c.certified_bracket.expect("certified");
+        assert!(lo <= w && w <= hi && hi - lo <= 1e-4 * hi, "[{lo}, {hi}]");
+        assert_eq!(c.crossing.direction, Direction::BecomesUnstable);
+    }
+    assert_eq!(s.changes[0].unstable_roots, (0, 2));
+    assert_eq!(s.changes[1].unstable_roots, (2, 4));
+}
+
 #[test]
 fn nearly_equal_slow_roots_are_certified_by_their_eigenvectors() {
     // The threshold at zero itself, so that the crossings are where the closed form
@@ -394,19 +411,8 @@ fn nearly_equal_slow_roots_are_certified_by_their_eigenvectors() {
     for (kappa, delta) in [(1e-7, 1e-8), (1e-6, 1e-9)] {
         let model = near_double_pair(kappa, delta);
         let s = stability(&model, Some((0, 4)), 1.0, 4.0, &exact).unwrap();
-        assert!(s.certified() && s.unresolved.is_empty(), "{s:?}");
         assert!(s.eigen_tests > 0);
-        let want = [2.0 - delta / kappa, 2.0];
-        let got = speeds(&s);
-        assert_eq!(got.len(), 2, "{got:?}");
-        for ((c, g), w) in s.changes.iter().zip(&got).zip(want) {
-            assert!(close(*g, w, 1e-8), "{g} against {w}");
-            let (lo, hi) = c.certified_bracket.expect("certified");
-            assert!(lo <= w && w <= hi && hi - lo <= 1e-4 * hi, "[{lo}, {hi}]");
-            assert_eq!(c.crossing.direction, Direction::BecomesUnstable);
-        }
-        assert_eq!(s.changes[0].unstable_roots, (0, 2));
-        assert_eq!(s.changes[1].unstable_roots, (2, 4));
+        assert_pair_crossings(&s, kappa, delta);
         // The exclusion alone leaves the pair in runs of brackets several times wider
         // (on the second case one run holding both crossings, a single change 0 -> 4).
         let alone = stability(&model, Some((0, 4)), 1.0, 4.0, &without).unwrap();
@@ -438,16 +444,8 @@ fn nearly_equal_slow_roots_are_certified_by_root_inclusion() {
     for (kappa, delta) in [(1e-7, 1e-8), (1e-6, 1e-9), (1e-3, 1e-6)] {
         let model = near_double_pair(kappa, delta);
         let s = stability(&model, Some((0, 4)), 1.0, 4.0, &exact).unwrap();
-        assert!(s.certified() && s.unresolved.is_empty(), "{s:?}");
         assert!(s.inclusion_tests > 0);
-        let want = [2.0 - delta / kappa, 2.0];
-        let got = speeds(&s);
-        assert_eq!(got.len(), 2, "{got:?}");
-        for ((c, g), w) in s.changes.iter().zip(&got).zip(want) {
-            assert!(close(*g, w, 1e-8), "{g} against {w}");
-            let (lo, hi) = c.certified_bracket.expect("certified");
-            assert!(lo <= w && w <= hi && hi - lo <= 1e-4 * hi, "[{lo}, {hi}]");
-        }
+        assert_pair_crossings(&s, kappa, delta);
         let boxes = stability(&model, Some((0, 4)), 1.0, 4.0, &alone)
             .unwrap()
             .boxes;

@@ -524,9 +524,8 @@ fn coalesce(out: &mut Vec<(f64, Kind)>, run: usize, (at, _): (usize, f64)) {
 
 #[cfg(test)]
 mod tests {
+    use super::super::piece::test_piece;
     use super::*;
-    use crate::analysis::kernel::Work;
-    use crate::analysis::options::Tolerance;
     use nalgebra::DMatrix;
 
     /// Two oscillators with roots `a(v) ± i` and `a(v) + δ ± i`, `a(v) = k (v - 2)`,
@@ -562,18 +561,10 @@ mod tests {
         &s * d * si
     }
 
-    fn piece_of(delta: f64, (a, b): (f64, f64)) -> Piece {
-        let mut f = |v: f64| Ok(model(v, delta));
+    fn piece_of(delta: f64, range: (f64, f64)) -> Piece {
         // Degree 2 in `v` per oscillator, 4 for the fast pair: 8 in the
         // characteristic polynomial.
-        Piece::build(
-            &mut f,
-            (a, b),
-            (0, 8),
-            Tolerance::default(),
-            &mut Work::new(),
-        )
-        .expect("piece")
+        test_piece(|v| model(v, delta), range, (0, 8))
     }
 
     #[test]

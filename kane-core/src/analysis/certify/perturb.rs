@@ -532,9 +532,8 @@ pub(super) fn sweep(
 
 #[cfg(test)]
 mod tests {
+    use super::super::piece::test_piece;
     use super::*;
-    use crate::analysis::kernel::Work;
-    use crate::analysis::options::Tolerance;
 
     /// Two oscillators with roots `a(v) ± i` and `a(v) + δ ± i`, `a(v) = k (v - 2)`,
     /// made non-normal by a fixed similarity: nearly equal roots that cross the
@@ -562,16 +561,8 @@ mod tests {
         &s * d * si
     }
 
-    fn piece_of(delta: f64, (a, b): (f64, f64)) -> Piece {
-        let mut f = |v: f64| Ok(pair(v, delta));
-        Piece::build(
-            &mut f,
-            (a, b),
-            (0, 4),
-            Tolerance::default(),
-            &mut Work::new(),
-        )
-        .expect("piece")
+    fn piece_of(delta: f64, range: (f64, f64)) -> Piece {
+        test_piece(|v| pair(v, delta), range, (0, 4))
     }
 
     #[test]
@@ -657,23 +648,12 @@ mod tests {
     fn entries_outside_the_declared_range_disable_the_series() {
         // Upper triangular: the characteristic polynomial (s - a)(s - d) is in the
         // declared range, the coupling v^5 is not.
-        let mut f = |v: f64| {
-            Ok(DMatrix::from_row_slice(
-                2,
-                2,
-                &[-1.0 - 0.1 * v, v.powi(5), 0.0, -2.0 + 0.1 * v],
-            ))
+        let f = |v: f64| {
+            DMatrix::from_row_slice(2, 2, &[-1.0 - 0.1 * v, v.powi(5), 0.0, -2.0 + 0.1 * v])
         };
         // Declared wide enough, the same matrix gives a series.
         for (hi, usable) in [(2, false), (5, true)] {
-            let piece = Piece::build(
-                &mut f,
-                (1.0, 2.0),
-                (0, hi),
-                Tolerance::default(),
-                &mut Work::new(),
-            )
-            .expect("the characteristic polynomial interpolates");
+            let piece = test_piece(f, (1.0, 2.0), (0, hi));
             assert_eq!(Series::of(&piece).is_some(), usable, "({hi})");
         }
     }

@@ -287,3 +287,21 @@ impl Piece {
         Ok(())
     }
 }
+
+/// A piece of `state_at` on `[a, b]` with the default threshold, for tests.
+#[cfg(test)]
+pub(super) fn test_piece(
+    mut state_at: impl FnMut(f64) -> DMatrix<f64>,
+    (a, b): (f64, f64),
+    degrees: (i32, i32),
+) -> Piece {
+    let mut f = |v: f64| Ok(state_at(v));
+    Piece::build(
+        &mut f,
+        (a, b),
+        degrees,
+        Tolerance::default(),
+        &mut Work::new(),
+    )
+    .expect("piece")
+}
