@@ -8,8 +8,9 @@
 //! coefficients' moduli would lose the cancellation of a root among others of its
 //! size). The error bound `E(|s|) = Σ_j E_j |s|^j` carries the eigenvalues'
 //! allowance (the coefficients of `Π (s + |ν| + ε) - Π (s + |ν|)`, formed without
-//! cancellation) and every rounding (`ULPS` times the majorant `Π (s + |ν| + ε)`),
-//! each node's weighted by `L_k W_k >= |ℓ_k(x)| W_k`.
+//! cancellation) and every rounding (`ulps` times the majorant `Π (s + |ν| + ε)`),
+//! each node's weighted by `L_k W_k >= |ℓ_k(x)| W_k`, and the Taylor coefficients'
+//! own rounding against the same majorant.
 
 use nalgebra::Complex;
 
@@ -129,11 +130,15 @@ impl Rows {
         }
         self.abs.clear();
         self.abs.extend(self.c.iter().map(|x| x.abs()));
+        // The basis's own rounding (`iv.rw`) against the majorant `b_kj <= f_kj /
+        // ulps`.
+        let ulps = ulps(coef.n, d);
         self.err.clear();
         self.err.resize(n1, 0.0);
-        for (k, lw) in iv.lw.iter().enumerate() {
+        for (k, (lw, rw)) in iv.lw.iter().zip(&iv.rw).enumerate() {
+            let weight = lw + rw / ulps;
             for (t, fj) in self.err.iter_mut().zip(&coef.f[k * n1..(k + 1) * n1]) {
-                *t += lw * fj;
+                *t += weight * fj;
             }
         }
         self.hm.clear();

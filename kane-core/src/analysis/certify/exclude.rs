@@ -79,6 +79,11 @@ pub(super) struct Interval {
     pub lw: Vec<f64>,
     /// Powers `h^m`.
     pub hm: Vec<f64>,
+    /// A bound on `Σ_m |ΔT_km W_k| h^m`, the rounding of the Taylor coefficients
+    /// (`tw`): `4 D ε |c_k| W_k Π_{j≠k} (|xc - x_j| + h)`, the expansion's majorant.
+    /// It can exceed `ε L_k W_k` by many decades for many nodes on a wide interval,
+    /// where the coefficients cancel.
+    pub rw: Vec<f64>,
 }
 
 pub(super) fn interval(piece: &Piece, x1: f64, x2: f64) -> Interval {
@@ -88,6 +93,7 @@ pub(super) fn interval(piece: &Piece, x1: f64, x2: f64) -> Interval {
     let mut poly = Vec::with_capacity(d);
     let hm: Vec<f64> = (0..d).map(|m| h.powi(m as i32)).collect();
     let mut lw = Vec::with_capacity(d);
+    let mut rw = Vec::with_capacity(d);
     for k in 0..d {
         // ℓ_k(xc + t) = c_k Π_{j≠k} ((xc - x_j) + t), expanded in t.
         poly.clear();
@@ -110,8 +116,16 @@ pub(super) fn interval(piece: &Piece, x1: f64, x2: f64) -> Interval {
             bound += p.abs() * hm[m];
         }
         lw.push(bound * w);
+        let majorant: f64 = piece
+            .x
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != k)
+            .map(|(_, xj)| (xc - xj).abs() + h)
+            .product();
+        rw.push(4.0 * d as f64 * f64::EPSILON * piece.c[k].abs() * w * majorant);
     }
-    Interval { tw, lw, hm }
+    Interval { tw, lw, hm, rw }
 }
 
 /// Reused per-box buffers: `Q_k(sc) e_r(y_k)` for `r = 0, 1, 2`, per node.
@@ -269,7 +283,8 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
     // The same at the box centre: the noise floor no finer box gets below.
     let (mut size0, mut eigen0) = (0.0, 0.0);
     let mut n = 0;
-    for (roots, lw) in piece.roots.iter().zip(&iv.lw) {
+    let (mut basis, mut basis0) = (0.0, 0.0);
+    for ((roots, lw), rw) in piece.roots.iter().zip(&iv.lw).zip(&iv.rw) {
         let (prod, e1, p2, s1) = node_sums(sc, roots);
         n = roots.len();
         let e2 = (e1 * e1 - p2) * 0.5;
@@ -289,6 +304,11 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
         eigen += q * ee * ez * grow;
         size0 += q;
         eigen0 += q * EIGEN_ERROR * s1;
+        // The basis's Taylor coefficients' own rounding (`eigen`'s factor covers
+        // the eigenvalues' part of the product's growth).
+        let b = rw * modulus(prod);
+        basis += b * ez * grow;
+        basis0 += b;
     }
     // A_rm = Σ_k T_km W_k X_rk.
     let mut a = [[Complex::new(0.0, 0.0); 2]; 3];
@@ -322,8 +342,8 @@ fn test(piece: &Piece, iv: &Interval, (w1, w2): (f64, f64), scratch: &mut Scratc
     );
     omega_rest += hx * modulus(a[1][0]);
     let ulps = 8.0 * f64::EPSILON * (n + 2 * d + 4) as f64;
-    let rounding = ulps * size + eigen;
-    let floor = ulps * size0 + eigen0;
+    let rounding = ulps * size + eigen + basis;
+    let floor = ulps * size0 + eigen0 + basis0;
     let bound = speed_rest + omega_rest + rounding;
     if first > bound && bound.is_finite() {
         return Test::Excluded(first / bound);

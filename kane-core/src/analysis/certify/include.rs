@@ -19,8 +19,8 @@
 //! ```
 //!
 //! and then no root lies in the strip at any speed of the interval: the number of
-//! roots above the threshold is constant there. Only the distances to the strip
-//! enter, not the roots' separations.
+//! roots above the threshold is constant there. The roots' separations enter only
+//! through the corrections (`Π_{j≠i} (z_i - z_j)`), not as a condition of their own.
 //!
 //! The approximations may move with the speed: `z_i(t) = z_i + t ζ_i` over `x = xc +
 //! t`, `|t| <= h`, with `ζ_i` the root's first-order drift. The same argument holds at
@@ -196,7 +196,7 @@ fn test(
     let moving = |num: f64, zeta: Complex<f64>, dist: f64| Root {
         num,
         zeta,
-        delta: (dist - h * zeta.re.abs()) * (1.0 - 4.0 * f64::EPSILON),
+        delta: dist * (1.0 - 4.0 * f64::EPSILON) - h * zeta.re.abs() * (1.0 + 4.0 * f64::EPSILON),
     };
     let fixed = |num: f64, dist: f64| Root {
         num,
@@ -240,11 +240,13 @@ fn test(
             // bound holds for the approximation as it was).
             let useless = share.partial_cmp(&1.0) != Some(std::cmp::Ordering::Less);
             let mut candidates = Vec::with_capacity(3);
+            let mut stepped = false;
             if useless && !pinned[i] {
                 let step = v / vs;
                 if finite(step) && modulus(step) < 0.1 * distance(z[i], strip) {
                     z[i] -= step;
                     moved = true;
+                    stepped = true;
                 }
             } else {
                 candidates.push(roots[i]);
@@ -263,9 +265,14 @@ fn test(
                 .into_iter()
                 .filter(|c| c.delta > 0.0)
                 .min_by(|p, q| (p.num / p.delta).total_cmp(&(q.num / q.delta)));
-            if let Some(best) = best {
-                left += best.share(wmin, prod[i]) - share;
-                roots[i] = best;
+            match best {
+                Some(best) => {
+                    left += best.share(wmin, prod[i]) - share;
+                    roots[i] = best;
+                }
+                // The approximation moved and no bound holds for where it is now.
+                None if stepped => roots[i].num = f64::INFINITY,
+                None => {}
             }
         }
         if moved {
@@ -385,9 +392,9 @@ fn shrink(sum: Option<f64>) -> f64 {
 /// Sweeps the part `[x1, x2]` of the piece (coordinates) upwards: certified parts,
 /// brackets narrower than `bracket_rel` times their upper speed, and parts left
 /// uncertified for the exclusion: a stretch where the test is at its floor
-/// ([`MAX_RUN`] brackets in a run; a 64th of the part the first time), and the rest
-/// of the part at the floor again, once the test is unproductive ([`FAILURES`],
-/// [`SLOW`]) or `max_tests` are spent.
+/// ([`MAX_RUN`] brackets in a run; a 64th of the part the first time), a shorter run
+/// of two brackets or more once it ends, and the rest of the part at the floor again,
+/// once the test is unproductive ([`FAILURES`], [`SLOW`]) or `max_tests` are spent.
 /// Returns the parts' upper ends (coordinates) with their kinds, and the tests made.
 pub(super) fn sweep(
     piece: &Piece,
@@ -458,7 +465,7 @@ pub(super) fn sweep(
             Some(s) if s < PASS => {
                 passes += 1;
                 if hi - x > LONG * bracket {
-                    coalesce(&mut out, run, run_from);
+                    hand_back(&mut out, run, run_from);
                     run = 0;
                 }
                 push(&mut out, hi, Kind::Certified);
@@ -499,15 +506,16 @@ pub(super) fn sweep(
             }
         }
     }
-    coalesce(&mut out, run, run_from);
+    hand_back(&mut out, run, run_from);
     (out, tests)
 }
 
 /// A run of `run` brackets that ended (short certified parts between them, the
-/// first at `from`) as one bracket, from its first bracket's start to its last one's
-/// end: a stretch where the test was at its floor, which the eigenvector test
-/// (`perturb.rs`) takes up as one run.
-fn coalesce(out: &mut Vec<(f64, Kind)>, run: usize, (at, _): (usize, f64)) {
+/// first at `from`) handed to the exclusion, from its first bracket's start to its
+/// last one's end: a stretch where the test was at its floor. (Kept as brackets, it
+/// would leave each of them unresolved; merged into one, it would lose crossings
+/// between them.)
+fn hand_back(out: &mut Vec<(f64, Kind)>, run: usize, (at, _): (usize, f64)) {
     if run < 2 {
         return;
     }
@@ -517,7 +525,10 @@ fn coalesce(out: &mut Vec<(f64, Kind)>, run: usize, (at, _): (usize, f64)) {
         let end = out[last].0;
         let tail: Vec<(f64, Kind)> = out.split_off(last + 1);
         out.truncate(at);
-        out.push((end, Kind::Bracket));
+        match out.last_mut() {
+            Some(prev) if prev.1 == Kind::Uncertified => prev.0 = end,
+            _ => out.push((end, Kind::Uncertified)),
+        }
         out.extend(tail);
     }
 }

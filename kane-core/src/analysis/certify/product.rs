@@ -16,7 +16,8 @@
 //! in `t` are kept exactly (the cancellation between nodes kept), the rest bounded
 //! node by node with the tails `L_k^(j) = Σ_{m>=j} |T_km W_k| h^m`. The eigenvalues'
 //! allowance `ε` adds `Π (a_i + ρ + ε) - Π (a_i + ρ)` per node (formed without
-//! cancellation), the rounding a multiple of `Π (a_i + ρ + ε)`.
+//! cancellation), the rounding (the Taylor coefficients' own included) a multiple of
+//! `Π (a_i + ρ + ε)`.
 
 use nalgebra::Complex;
 
@@ -97,7 +98,7 @@ pub(super) fn bound(
             q2 = q2 * dz + q1;
             q1 = q1 * dz + q;
             q *= dz;
-            let ai = (dz.re * dz.re + dz.im * dz.im).sqrt() * (1.0 + 2.0 * f64::EPSILON);
+            let ai = modulus(dz) * (1.0 + 2.0 * f64::EPSILON);
             m2 = m2 * ai + m1;
             m1 = m1 * ai + p0;
             e0 = e0 * ai + eps * pe0;
@@ -116,11 +117,12 @@ pub(super) fn bound(
         if d > 1 {
             s11 += q1 * iv.tw[k * d + 1];
         }
-        let lw = iv.lw[k];
-        fixed_err += lw * (e0 + ulps * pe0);
+        let (lw, rw) = (iv.lw[k], iv.rw[k]);
+        fixed_err += lw * (e0 + ulps * pe0) + rw * pe0;
         let r3 = (pr - (p0 + rho * (m1 + rho * m2))).max(0.0) + ulps * pr;
         let [l1, l2, l3] = tails[k];
-        moving_rest += l3 * p0 + l2 * rho * m1 + l1 * rho * rho * m2 + lw * (r3 + er + ulps * pre);
+        moving_rest +=
+            l3 * p0 + l2 * rho * m1 + l1 * rho * rho * m2 + lw * (r3 + er + ulps * pre) + rw * pre;
     }
     let mut fixed = modulus(a[0]) + fixed_err;
     for (hm, am) in iv.hm.iter().zip(&a).skip(1) {
