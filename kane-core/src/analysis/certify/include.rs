@@ -132,12 +132,15 @@ fn finite(z: Complex<f64>) -> bool {
 /// `Π_{j≠i} (z_i - z_j)` for every approximation.
 fn products(z: &[Complex<f64>], out: &mut Vec<Complex<f64>>) {
     out.clear();
-    out.extend(z.iter().enumerate().map(|(i, zi)| {
-        z.iter()
-            .enumerate()
-            .filter(|&(j, _)| j != i)
-            .fold(Complex::new(1.0, 0.0), |p, (_, zj)| p * (zi - zj))
-    }));
+    out.extend((0..z.len()).map(|i| differences(z, i)));
+}
+
+/// `Π_{j≠i} (z_i - z_j)`.
+fn differences(z: &[Complex<f64>], i: usize) -> Complex<f64> {
+    z.iter()
+        .enumerate()
+        .filter(|&(j, _)| j != i)
+        .fold(Complex::new(1.0, 0.0), |p, (_, zj)| p * (z[i] - zj))
 }
 
 /// Weierstrass's iteration (Gauss-Seidel order) on the interpolant at the centre, at
@@ -149,10 +152,7 @@ fn refine(rows: &Rows, z: &mut [Complex<f64>], strip: (f64, f64), sweeps: usize)
         let mut used = 0.0;
         let mut settled = true;
         for i in 0..n {
-            let prod = (0..n)
-                .filter(|&j| j != i)
-                .fold(Complex::new(1.0, 0.0), |p, j| p * (z[i] - z[j]));
-            let w = rows.value(z[i]) / (prod * lead);
+            let w = rows.value(z[i]) / (differences(z, i) * lead);
             let size = modulus(w);
             used += size / distance(z[i], strip);
             settled &= size <= 4.0 * f64::EPSILON * modulus(z[i]);

@@ -644,29 +644,26 @@ fn cover(
     // Built when first needed; `None` inside when the piece cannot have it.
     let mut inclusion: Option<Option<coefficients::Coefficients>> = None;
     let mut out: Vec<Segment> = Vec::new();
+    let mut excluded = |out: &mut Vec<Segment>, part: (f64, f64)| {
+        for s in exclude(piece, part, bracket_rel, budget) {
+            push_segment(out, s.hi, s.kind);
+        }
+    };
     for part in parts {
         if let Some(kind) = part.kind() {
             push_segment(&mut out, piece.speed(part.ends().1), kind);
             continue;
         }
-        if piece.marginal {
-            for s in exclude(piece, part.ends(), bracket_rel, budget) {
-                push_segment(&mut out, s.hi, s.kind);
-            }
-            continue;
-        }
-        if piece.roots.iter().all(Vec::is_empty) {
-            // No roots (every one a structural zero): nothing crosses.
-            push_segment(&mut out, piece.speed(part.ends().1), Kind::Certified);
-            continue;
-        }
-        let built = inclusion
-            .get_or_insert_with(|| coefficients::Coefficients::of(piece))
-            .as_ref();
+        // (A piece without roots has its guard's verdict, certified, above.)
+        let built = if piece.marginal {
+            None
+        } else {
+            inclusion
+                .get_or_insert_with(|| coefficients::Coefficients::of(piece))
+                .as_ref()
+        };
         let Some(inc) = built else {
-            for s in exclude(piece, part.ends(), bracket_rel, budget) {
-                push_segment(&mut out, s.hi, s.kind);
-            }
+            excluded(&mut out, part.ends());
             continue;
         };
         let (found, n) = include::sweep(
@@ -680,9 +677,7 @@ fn cover(
         let mut from = part.ends().0;
         for (x, kind) in found {
             if kind == Kind::Uncertified {
-                for s in exclude(piece, (from, x), bracket_rel, budget) {
-                    push_segment(&mut out, s.hi, s.kind);
-                }
+                excluded(&mut out, (from, x));
             } else {
                 push_segment(&mut out, piece.speed(x), kind);
             }
