@@ -81,6 +81,12 @@ impl Work {
         Ok(check::frobenius_of(&self.h))
     }
 
+    /// The loaded matrix, balanced (column-major): [`Work::load`]'s result, exactly
+    /// similar to its input (balancing scales by powers of two).
+    pub fn balanced(&self) -> &[f64] {
+        &self.h
+    }
+
     /// Divides the loaded matrix by the power of two `ρ` nearest `scale` (exact) and
     /// reduces it to upper Hessenberg form. Returns `ρ`.
     fn reduce(&mut self, scale: f64) -> f64 {

@@ -112,9 +112,22 @@ impl Mul for Ball {
     }
 }
 
-/// The determinant of the `k × k` matrix `a` (row-major, overwritten), by Gaussian
+/// The determinant of the `k × k` matrix `a` (row-major, overwritten): up to `k = 3`
+/// by its expansion (no division, no pivot that can hold zero), else by Gaussian
 /// elimination with partial pivoting on the centres; `None` when a pivot holds zero.
 pub(super) fn determinant(a: &mut [Ball], k: usize) -> Option<Ball> {
+    match k {
+        0 => return Some(Ball::exact(1.0)),
+        1 => return Some(a[0]),
+        2 => return Some(a[0] * a[3] - a[1] * a[2]),
+        3 => {
+            return Some(
+                a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6])
+                    + a[2] * (a[3] * a[7] - a[4] * a[6]),
+            );
+        }
+        _ => {}
+    }
     let mut det = Ball::exact(1.0);
     for col in 0..k {
         let p =
@@ -161,6 +174,39 @@ mod tests {
         assert!(x.div(Ball::new(0.0, 1e-3)).is_none());
         assert_eq!(Ball::new(-1.0, 0.5).sign(), -1);
         assert_eq!(Ball::new(1.0, 1.5).sign(), 0);
+    }
+
+    #[test]
+    fn expansion_and_elimination_enclose_the_same_determinants() {
+        // 2 x 2 and 3 x 3 by expansion against the 4 x 4 block-diagonal matrix with a
+        // unit entry, which goes by elimination: the same determinant.
+        for m in [
+            vec![4.0, -1.0, 2.5, 3.0],
+            vec![2.0, 1.0, 0.5, 1.0, 3.0, 1.0, 0.25, 1.0, 4.0],
+        ] {
+            let k = if m.len() == 4 { 2 } else { 3 };
+            let mut small: Vec<Ball> = m.iter().map(|&c| Ball::new(c, 1e-13)).collect();
+            let mut big = vec![Ball::exact(0.0); 16];
+            for i in 0..4 {
+                for j in 0..4 {
+                    big[i * 4 + j] = if i < k && j < k {
+                        Ball::new(m[i * k + j], 1e-13)
+                    } else if i == j {
+                        Ball::exact(1.0)
+                    } else {
+                        Ball::exact(0.0)
+                    };
+                }
+            }
+            let (d1, d2) = (
+                determinant(&mut small, k).unwrap(),
+                determinant(&mut big, 4).unwrap(),
+            );
+            assert!(
+                (d1.c - d2.c).abs() <= d1.r + d2.r && d1.r < 1e-11,
+                "{d1:?} {d2:?}"
+            );
+        }
     }
 
     #[test]

@@ -108,15 +108,15 @@ impl Form {
     /// and convex combinations carry earlier levels' errors without growth.
     fn split(&self, u: f64) -> (Form, Form) {
         let n1 = self.beta.len();
-        let mut work = self.beta.clone();
+        // In place: after level `L`, `right[n1 - 1 - L]` is final (the right half's
+        // coefficient), and `right[0]` the left half's `L`-th.
+        let mut right = self.beta.clone();
         let mut left = Vec::with_capacity(n1);
-        let mut right = vec![0.0; n1];
         let big = self.largest();
         for level in 0..n1 {
-            left.push(work[0]);
-            right[n1 - 1 - level] = work[n1 - 1 - level];
+            left.push(right[0]);
             for j in 0..n1 - 1 - level {
-                work[j] += u * (work[j + 1] - work[j]);
+                right[j] += u * (right[j + 1] - right[j]);
             }
         }
         // Relative rounding, and the absolute rounding of results below the normal
@@ -311,21 +311,40 @@ fn expand_abs(r: &[f64], out: &mut Vec<f64>) {
     out.iter_mut().for_each(|c| *c *= up);
 }
 
+/// The degree in the speed coordinate of the highest guard of a polynomial of degree
+/// `m` in `s` interpolated on `d` nodes.
+pub(super) fn degree(m: usize, d: usize) -> usize {
+    if m >= 2 { (m - 1) * (d - 1) } else { d - 1 }
+}
+
+/// True when a guard of that degree is tried (see [`MAX_DEGREE`]).
+pub(super) fn tried(m: usize, d: usize) -> bool {
+    degree(m, d) <= MAX_DEGREE
+}
+
+/// `P(s) = Q(s + σ)` in place (descending coefficients), by repeated synthetic
+/// division.
+fn shift(b: &mut [Ball], sigma: f64) {
+    let m = b.len() - 1;
+    let sigma = Ball::exact(sigma);
+    for i in 0..m {
+        for j in 1..=m - i {
+            b[j] = b[j] + sigma * b[j - 1];
+        }
+    }
+}
+
 impl Guard {
-    /// The guards of a piece that is not marginal.
+    /// The guards of a piece that is not marginal, from its node eigenvalues.
     pub fn of(piece: &Piece) -> Made {
         let d = piece.x.len();
         let m = piece.roots.first().map_or(0, Vec::len);
         if m == 0 {
             return Made::NoRoots;
         }
-        let n = if m >= 2 { (m - 1) * (d - 1) } else { d - 1 };
-        if n > MAX_DEGREE {
+        if !tried(m, d) {
             return Made::TooHigh;
         }
-        let Some(tables) = Tables::of(n) else {
-            return Made::TooHigh;
-        };
         let mut coef = [
             Vec::with_capacity(d * (m + 1)),
             Vec::with_capacity(d * (m + 1)),
@@ -357,6 +376,55 @@ impl Guard {
                 }
             }
         }
+        Guard::ready(m, d, coef, err)
+    }
+
+    /// The guards of a piece from its node polynomials' balls ([`Piece::light`]): no
+    /// eigenvalue allowance, the balls' radii instead, with the weights' and the node
+    /// speeds' rounding (`(|jlo| + d + 4) ε` relative).
+    pub fn of_coefficients(piece: &Piece) -> Made {
+        let d = piece.x.len();
+        let m = piece.coefficients.first().map_or(0, |c| c.len() - 1);
+        if m == 0 {
+            return Made::NoRoots;
+        }
+        if !tried(m, d) {
+            return Made::TooHigh;
+        }
+        let mut coef = [
+            Vec::with_capacity(d * (m + 1)),
+            Vec::with_capacity(d * (m + 1)),
+        ];
+        let mut err = [
+            Vec::with_capacity(d * (m + 1)),
+            Vec::with_capacity(d * (m + 1)),
+        ];
+        let rel = f64::from(piece.jlo.unsigned_abs() + 4 + d as u32) * f64::EPSILON;
+        let mut b = Vec::with_capacity(m + 1);
+        for (e, &sigma) in [piece.strip.0, piece.strip.1].iter().enumerate() {
+            for (node, &w) in piece.coefficients.iter().zip(&piece.w) {
+                b.clear();
+                b.extend_from_slice(node);
+                shift(&mut b, sigma);
+                for bj in &b {
+                    let c = bj.c * w;
+                    coef[e].push(c);
+                    err[e].push((bj.r * w + rel * c.abs()) * (1.0 + 4.0 * f64::EPSILON));
+                }
+            }
+        }
+        Guard::ready(m, d, coef, err)
+    }
+
+    /// The guard from its node data, when its degree is tried.
+    fn ready(m: usize, d: usize, coef: [Vec<f64>; 2], err: [Vec<f64>; 2]) -> Made {
+        let n = degree(m, d);
+        if n > MAX_DEGREE {
+            return Made::TooHigh;
+        }
+        let Some(tables) = Tables::of(n) else {
+            return Made::TooHigh;
+        };
         Made::Ready(Guard {
             m,
             d,
@@ -993,6 +1061,7 @@ mod tests {
             x: Vec::new(),
             c: Vec::new(),
             w: Vec::new(),
+            coefficients: Vec::new(),
             roots: Vec::new(),
             strip: (0.0, 0.0),
             omega: 1.0,

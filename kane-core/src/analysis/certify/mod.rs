@@ -81,6 +81,7 @@
 //! [`LinearModel::speed_degrees`]: https://docs.rs/kane
 
 mod ball;
+mod berkowitz;
 mod coefficients;
 mod exclude;
 mod guard;
@@ -537,13 +538,17 @@ where
             let mut usable = true;
             for (a, b) in pieces(lo, hi, deg, WIDE) {
                 let found = if usable {
-                    let piece =
-                        Piece::build(run.state_at, (a, b), deg, opts.tolerance, &mut run.work)?;
-                    run.evaluations += piece.evaluations;
-                    let (parts, ok) = guard_parts(&piece, opts.bracket_rel);
-                    usable = ok;
+                    let (mut piece, parts) = light_piece(&mut run, (a, b), deg)?;
+                    let parts = match parts {
+                        Some(parts) => parts,
+                        None => {
+                            let (parts, ok) = guard_parts(&piece, opts.bracket_rel);
+                            usable = ok;
+                            piece.coefficients.clear();
+                            parts.unwrap_or_else(|| vec![Part::Undecided(-1.0, 1.0)])
+                        }
+                    };
                     parts
-                        .unwrap_or_else(|| vec![Part::Undecided(-1.0, 1.0)])
                         .into_iter()
                         .map(|p| {
                             let (x1, x2) = p.ends();
@@ -579,9 +584,14 @@ where
                         break;
                     }
                     next.next();
-                    let piece =
-                        Piece::build(run.state_at, (pa, pb), deg, opts.tolerance, &mut run.work)?;
-                    run.evaluations += piece.evaluations;
+                    let (piece, parts) = light_piece(&mut run, (pa, pb), deg)?;
+                    if let Some(parts) = parts {
+                        for p in parts {
+                            let kind = p.kind().unwrap_or(Kind::Uncertified);
+                            push_segment(&mut segments, piece.speed(p.ends().1), kind);
+                        }
+                        continue;
+                    }
                     // Each piece gets an equal share of what is left, so one piece that
                     // cannot be decided leaves the others certified.
                     let share = (opts.max_boxes - spent.boxes) / (count - i);
@@ -600,6 +610,28 @@ where
         }),
     }
     assemble(&mut run, lo, hi, &segments, spent)
+}
+
+/// The piece `[a, b]`, with its guard's parts when the guard on the node polynomials'
+/// balls ([`Piece::light`]) decides all of it: no eigenvalue is computed then.
+/// Otherwise the piece is completed (eigenvalues at its nodes) and `None` returned.
+fn light_piece(
+    run: &mut Run<'_>,
+    (a, b): (f64, f64),
+    deg: (i32, i32),
+) -> Result<(Piece, Option<Vec<Part>>)> {
+    let (mut piece, light) =
+        Piece::light(run.state_at, (a, b), deg, run.opts.tolerance, &mut run.work)?;
+    run.evaluations += piece.evaluations;
+    if light && let Made::Ready(g) = Guard::of_coefficients(&piece) {
+        let parts = g.cover(&piece, run.opts.bracket_rel);
+        if parts.iter().all(|p| p.kind().is_some()) {
+            return Ok((piece, Some(parts)));
+        }
+    }
+    piece.coefficients.clear();
+    piece.complete(&mut run.work, deg)?;
+    Ok((piece, None))
 }
 
 /// The guard's parts of a piece, `None` when the guard is not tried there (a marginal

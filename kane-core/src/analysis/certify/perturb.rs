@@ -45,7 +45,7 @@
 use nalgebra::{Complex, DMatrix};
 
 use super::exclude::{Kind, Segment, modulus as abs, push_segment};
-use super::piece::Piece;
+use super::piece::{EVALUATION, Piece};
 
 /// Power steps towards the Perron vector of `N`.
 const POWER_STEPS: usize = 60;
@@ -78,10 +78,6 @@ fn derivative_bounds(m: usize) -> [f64; 4] {
 
 /// Machine epsilon.
 const EPS: f64 = f64::EPSILON;
-
-/// Allowance, relative to each entry, for the rounding of the state matrix as the
-/// model evaluates it at a node (`256 ε`, tens of operations per entry).
-const EVALUATION: f64 = 256.0 * EPS;
 
 impl Series {
     /// The series from the piece's node matrices; `None` when the piece holds none,

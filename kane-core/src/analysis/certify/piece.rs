@@ -7,6 +7,8 @@ use nalgebra::{Complex, DMatrix};
 use super::super::error::{AnalysisError, Result};
 use super::super::kernel::Work;
 use super::super::options::Tolerance;
+use super::ball::Ball;
+use super::berkowitz;
 
 /// Largest number of interpolation nodes (a degree range wider than 200).
 pub(super) const MAX_NODES: usize = 201;
@@ -22,6 +24,13 @@ const ZERO_ROOT: f64 = 1e-7;
 /// just beside them. A slow but damped root (real part well above rounding, however
 /// small against the spectral scale) is not marginal: the exclusion resolves it.
 const MARGINAL: f64 = 1e-12;
+
+/// The check speed's coordinate (`2 (3 - √5) / 2 - 1`, away from every node set).
+const X_CHECK: f64 = 2.0 * 0.381_966_011_250_105_1 - 1.0;
+
+/// Allowance, relative to each entry, for the rounding of a state matrix as the model
+/// evaluates it (`256 ε`, tens of operations per entry).
+pub(super) const EVALUATION: f64 = 256.0 * f64::EPSILON;
 
 /// Agreement required at the check speed between the interpolated characteristic
 /// polynomial and the one from that speed's eigenvalues, relative to the size of the
@@ -49,8 +58,12 @@ pub(super) struct Piece {
     pub c: Vec<f64>,
     /// `W_k`.
     pub w: Vec<f64>,
-    /// The eigenvalues at each node, structural zeros divided out, normalised.
+    /// The eigenvalues at each node, structural zeros divided out, normalised (empty
+    /// until [`Piece::complete`]).
     pub roots: Vec<Vec<Complex<f64>>>,
+    /// The characteristic polynomials at the nodes as balls, normalised, descending
+    /// (set by [`Piece::light`]; empty otherwise).
+    pub coefficients: Vec<Vec<Ball>>,
     /// The real parts (normalised) over which the verdict's threshold ranges.
     pub strip: (f64, f64),
     /// Beyond this modulus (normalised) no root lies at any speed of the piece.
@@ -107,12 +120,70 @@ impl Piece {
     /// structural zeros, the tail bound, and the check that the interpolation of the
     /// characteristic polynomial holds at the check speed (else the declared degrees
     /// are wrong: [`AnalysisError::SpeedDegrees`]).
+    #[cfg(test)]
     pub fn build(
         state_at: &mut dyn FnMut(f64) -> Result<DMatrix<f64>>,
         (a, b): (f64, f64),
         (jlo, jhi): (i32, i32),
         tolerance: Tolerance,
         work: &mut Work,
+    ) -> Result<Piece> {
+        let mut piece = Piece::nodes(state_at, (a, b), (jlo, jhi), tolerance, work, None)?;
+        piece.complete(work, (jlo, jhi))?;
+        Ok(piece)
+    }
+
+    /// The piece without eigenvalues: the node matrices, their spectral scales, the
+    /// threshold strip, and the characteristic polynomials at the nodes as balls
+    /// ([`Piece::coefficients`], by `berkowitz.rs`) with the check of the interpolation
+    /// on them; [`Piece::complete`] adds the rest. With `false` when the balls cannot
+    /// be used: a node polynomial whose constant term holds zero (a structural zero root,
+    /// or one too close to call), or not finite.
+    pub fn light(
+        state_at: &mut dyn FnMut(f64) -> Result<DMatrix<f64>>,
+        (a, b): (f64, f64),
+        (jlo, jhi): (i32, i32),
+        tolerance: Tolerance,
+        work: &mut Work,
+    ) -> Result<(Piece, bool)> {
+        let mut balls = Vec::new();
+        let mut piece = Piece::nodes(
+            state_at,
+            (a, b),
+            (jlo, jhi),
+            tolerance,
+            work,
+            Some(&mut balls),
+        )?;
+        let Some(check) = balls.pop() else {
+            return Ok((piece, false));
+        };
+        let coefficients = balls;
+        let n = check.len() - 1;
+        let x_check = X_CHECK;
+        let usable = coefficients
+            .iter()
+            .chain([&check])
+            .all(|c| c.iter().all(|b| b.c.is_finite() && b.r.is_finite()) && c[n].excludes_zero());
+        if !usable {
+            return Ok((piece, false));
+        }
+        piece.verify_coefficients(x_check, &coefficients, &check, (jlo, jhi))?;
+        piece.coefficients = coefficients;
+        Ok((piece, true))
+    }
+
+    /// The node matrices (and the check speed's), the nodes' weights, the spectral
+    /// scale and the strip: what both [`Piece::build`] and [`Piece::light`] need; with
+    /// `balls`, the node polynomials (then the check speed's) as balls, normalised,
+    /// when the guard is tried at the matrices' size (else left empty).
+    fn nodes(
+        state_at: &mut dyn FnMut(f64) -> Result<DMatrix<f64>>,
+        (a, b): (f64, f64),
+        (jlo, jhi): (i32, i32),
+        tolerance: Tolerance,
+        work: &mut Work,
+        mut balls: Option<&mut Vec<Vec<Ball>>>,
     ) -> Result<Piece> {
         let d = usize::try_from(jhi - jlo)
             .unwrap_or(usize::MAX)
@@ -139,7 +210,8 @@ impl Piece {
             x,
             c,
             w: Vec::with_capacity(d),
-            roots: Vec::with_capacity(d),
+            roots: Vec::new(),
+            coefficients: Vec::new(),
             strip: (0.0, 0.0),
             omega: 0.0,
             marginal: false,
@@ -148,32 +220,71 @@ impl Piece {
             scale: 1.0,
             jlo,
         };
-        // Raw eigenvalues and spectral scales at the nodes, then at the check speed.
-        let x_check = 2.0 * 0.381_966_011_250_105_1 - 1.0;
-        let mut raw: Vec<(Vec<Complex<f64>>, f64)> = Vec::with_capacity(d + 1);
+        // The matrices and spectral scales at the nodes, then at the check speed.
+        let mut scales = Vec::with_capacity(d + 1);
         let mut mats = Vec::with_capacity(d + 1);
-        for &xk in piece.x.iter().chain([&x_check]) {
-            let v = piece.speed(xk);
-            let m = state_at(v)?;
+        let mut scratch = berkowitz::Scratch::default();
+        for &xk in piece.x.iter().chain([&X_CHECK]) {
+            let m = state_at(piece.speed(xk))?;
             piece.evaluations += 1;
-            let mut ev = Vec::new();
-            let scale = work.eigenvalues(&m, &mut ev)?;
-            raw.push((ev, scale));
+            scales.push(work.load(&m, "state matrix")?);
+            if let Some(out) = balls.as_deref_mut()
+                && super::guard::tried(m.nrows(), d)
+            {
+                let mut c = Vec::with_capacity(m.nrows() + 1);
+                berkowitz::charpoly(work.balanced(), m.nrows(), EVALUATION, &mut scratch, &mut c);
+                out.push(c);
+            }
             mats.push(m);
         }
-        let scale = raw.iter().map(|r| r.1).fold(0.0, f64::max);
-        let scale = if scale > 0.0 { scale } else { 1.0 };
-        piece.scale = scale;
+        let scale = scales.iter().copied().fold(0.0, f64::max);
+        piece.scale = if scale > 0.0 { scale } else { 1.0 };
+        // The balls normalised: coefficient j times (1 / scale)^j.
+        if let Some(out) = balls {
+            let f = Ball::exact(1.0 / piece.scale);
+            for c in out.iter_mut() {
+                let mut power = Ball::exact(1.0);
+                for (j, cj) in c.iter_mut().enumerate() {
+                    if j > 0 {
+                        power = power * f;
+                    }
+                    *cj = *cj * power;
+                }
+            }
+        }
         // The verdict's threshold over the piece (between nodes the spectral scale is
         // assumed to stay within a factor 2 of the nodes' range).
-        let thresholds: Vec<f64> = raw.iter().map(|r| tolerance.threshold(r.1)).collect();
-        let (tmin, tmax) = thresholds
+        let (tmin, tmax) = scales
             .iter()
-            .fold((f64::INFINITY, 0.0f64), |(l, h), t| (l.min(*t), h.max(*t)));
+            .map(|&s| tolerance.threshold(s))
+            .fold((f64::INFINITY, 0.0f64), |(l, h), t| (l.min(t), h.max(t)));
         piece.strip = match tolerance {
-            Tolerance::Absolute(_) => (tmin / scale, tmax / scale),
-            Tolerance::Relative(_) => (tmin / 2.0 / scale, tmax * 2.0 / scale),
+            Tolerance::Absolute(_) => (tmin / piece.scale, tmax / piece.scale),
+            Tolerance::Relative(_) => (tmin / 2.0 / piece.scale, tmax * 2.0 / piece.scale),
         };
+        piece.w = piece
+            .x
+            .iter()
+            .map(|&xk| piece.weight(piece.speed(xk)))
+            .collect();
+        piece.matrices = mats.pop().map(|m| (mats, X_CHECK, m));
+        Ok(piece)
+    }
+
+    /// The eigenvalues at the nodes and at the check speed, the structural zeros, the
+    /// tail bound, and the check of the interpolation on the eigenvalues.
+    pub fn complete(&mut self, work: &mut Work, (jlo, jhi): (i32, i32)) -> Result<()> {
+        let Some((mats, x_check, at_check)) = self.matrices.as_ref() else {
+            return Ok(());
+        };
+        let x_check = *x_check;
+        let scale = self.scale;
+        let mut raw: Vec<(Vec<Complex<f64>>, f64)> = Vec::with_capacity(mats.len() + 1);
+        for m in mats.iter().chain([at_check]) {
+            let mut ev = Vec::new();
+            let s = work.eigenvalues(m, &mut ev)?;
+            raw.push((ev, s));
+        }
         // Structural zero roots: as many as every speed has.
         let zeros = raw
             .iter()
@@ -190,50 +301,82 @@ impl Piece {
             })
             .collect();
         let check = deflated.pop().unwrap_or_default();
-        piece.roots = deflated;
-        piece.w = piece
-            .x
-            .iter()
-            .map(|&xk| piece.weight(piece.speed(xk)))
-            .collect();
-        let near_line = piece
+        self.roots = deflated;
+        let near_line = self
             .roots
             .iter()
             .filter(|r| r.iter().any(|z| z.re.abs() <= MARGINAL))
             .count();
-        piece.marginal = near_line >= 2;
+        self.marginal = near_line >= 2;
         // The tail: for |s| >= omega, |q(s, v)| >= |s|^m ((a/b)^(-jlo) - Λ (e^(Σ|ν|/|s|) - 1))
         // > 0 with a factor 4 to spare (Λ bounds the Lebesgue function of the nodes).
+        let (a, b) = (self.a, self.b);
+        let d = self.x.len();
         let lebesgue = 2.0 / std::f64::consts::PI * ((d + 1) as f64).ln() + 1.0;
         let least = (a / b).powi(-jlo);
-        let sum = piece
+        let sum = self
             .roots
             .iter()
             .map(|r| r.iter().map(|z| z.norm()).sum::<f64>())
             .fold(0.0, f64::max);
-        let largest = piece
+        let largest = self
             .roots
             .iter()
             .flatten()
             .map(|z| z.norm())
             .fold(0.0, f64::max);
-        piece.omega = (sum / (1.0 + least / (4.0 * lebesgue)).ln())
+        self.omega = (sum / (1.0 + least / (4.0 * lebesgue)).ln())
             .max(2.0 * largest)
-            .max(4.0 * piece.strip.1)
+            .max(4.0 * self.strip.1)
             .max(f64::MIN_POSITIVE);
-        if !piece.omega.is_finite() {
+        if !self.omega.is_finite() {
             return Err(AnalysisError::NotFinite {
                 what: format!("eigenvalue bound over the speeds [{a}, {b}]"),
             });
         }
-        piece.verify(
+        self.verify(
             x_check,
-            piece.weight(piece.speed(x_check)),
+            self.weight(self.speed(x_check)),
             &check,
             (jlo, jhi),
-        )?;
-        piece.matrices = mats.pop().map(|m| (mats, x_check, m));
-        Ok(piece)
+        )
+    }
+
+    /// Checks the interpolation of the node polynomials' balls against the check
+    /// speed's, coefficient by coefficient (as [`Piece::verify`] on values).
+    fn verify_coefficients(
+        &self,
+        x: f64,
+        nodes: &[Vec<Ball>],
+        at: &[Ball],
+        degrees: (i32, i32),
+    ) -> Result<()> {
+        let mut basis = Vec::new();
+        self.basis(x, &mut basis);
+        let weight = self.weight(self.speed(x));
+        for (j, direct) in at.iter().enumerate() {
+            let (mut f, mut size, mut r) = (0.0, 0.0, 0.0);
+            for ((l, w), c) in basis.iter().zip(&self.w).zip(nodes) {
+                f += l * w * c[j].c;
+                size += (l * w * c[j].c).abs();
+                r += (l * w).abs() * c[j].r;
+            }
+            // Not `diff > bound`: a NaN is wrong too; a coefficient zero at every
+            // node and at the check speed is right.
+            let bound = CHECK * (size + (weight * direct.c).abs()) + r + weight * direct.r;
+            let wrong = !matches!(
+                (f - weight * direct.c).abs().partial_cmp(&bound),
+                Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+            );
+            if wrong {
+                return Err(AnalysisError::SpeedDegrees {
+                    lo: degrees.0,
+                    hi: degrees.1,
+                    speed: self.speed(x),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// `W(v) = (v / b)^(-jlo)`.
