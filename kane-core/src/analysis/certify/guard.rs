@@ -11,8 +11,10 @@
 //!   zero whenever a pair `σ ± iω` is a root.
 //!
 //! Both are polynomials in `x` (of degrees `D - 1` and `(m - 1)(D - 1)`), evaluated
-//! from the coefficients at the nodes in midpoint-radius arithmetic that carries the
-//! eigenvalues' error allowance and every rounding (`ball.rs`), once per piece at the
+//! from the coefficients at the nodes in midpoint-radius arithmetic that carries
+//! every rounding (`ball.rs`), and the coefficients' own radii: the balls of the node
+//! matrices' polynomials ([`Guard::of_coefficients`]) or the eigenvalues' error
+//! allowance ([`Guard::of`]), once per piece at the
 //! `N + 1` Chebyshev points; anywhere else each guard is the interpolant of those
 //! balls (with the interpolation's rounding bounded). On the piece, the samples give
 //! Bernstein coefficients `β` of a polynomial within `E` of the guard (the Lebesgue
@@ -149,9 +151,11 @@ impl Form {
     }
 }
 
-/// The smallest subnormal: the absolute rounding error of an operation whose result
-/// is below the normal range.
-const TINY: f64 = f64::from_bits(1);
+/// Bounds the absolute rounding error of an operation whose result is below the
+/// normal range (at most half the smallest subnormal): the smallest normal number,
+/// larger than needed but itself normal, since arithmetic on subnormal operands
+/// takes a slow path on common processors (it was a third of the subdivision's time).
+const TINY: f64 = f64::MIN_POSITIVE;
 
 /// Guards of a higher degree in the speed are not tried: the Bernstein collocation
 /// matrix at the Chebyshev points grows ill-conditioned (about `2^N`), and models
@@ -480,15 +484,15 @@ impl Guard {
             }
             prev = sign;
             // Next row: r0[j + 1] - (r0[0] / r1[0]) r1[j + 1].
+            // In place in r0 (each entry read before it is written), then swapped.
             let f = r0[0].div(lead)?;
-            let next: Vec<Ball> = (0..r0.len().saturating_sub(1))
-                .map(|j| {
-                    let b = r1.get(j + 1).copied().unwrap_or(Ball::exact(0.0));
-                    r0[j + 1] - f * b
-                })
-                .collect();
+            let len = r0.len().saturating_sub(1);
+            for j in 0..len {
+                let b = r1.get(j + 1).copied().unwrap_or(Ball::exact(0.0));
+                r0[j] = r0[j + 1] - f * b;
+            }
+            r0.truncate(len);
             std::mem::swap(r0, r1);
-            *r1 = next;
         }
         Some(changes)
     }

@@ -18,8 +18,12 @@
 //!   only where the shifted polynomial's constant term or its Hurwitz determinant
 //!   `Δ_(m-1)` (Orlando's product of the pairwise sums of its roots) vanishes. Both are
 //!   polynomials in the speed, evaluated from the nodes' coefficients in
-//!   midpoint-radius arithmetic (every rounding and the eigenvalues' error allowance
-//!   carried), at both edges of the threshold strip; Bernstein coefficients of their
+//!   midpoint-radius arithmetic (every rounding carried), at both edges of the
+//!   threshold strip. The nodes' coefficients come first from the node matrices
+//!   themselves (`berkowitz.rs`, no eigenvalues, each entry within `256 ε`); only
+//!   where the guard on them leaves part of a piece undecided are the node
+//!   eigenvalues computed, and the guard tried again on their coefficients with the
+//!   eigenvalues' allowance. Bernstein coefficients of their
 //!   interpolants on an interval prove "no zero" or "exactly one simple zero", which
 //!   is located (Illinois on the balls' centres, confirmed by their signs) to a
 //!   bracket. One dimension only, no frequencies.
@@ -57,8 +61,11 @@
 //!
 //! # What is certified, and what is not
 //!
-//! The exclusion is evaluated in floating point with allowances for rounding and for
-//! an eigenvalue error of `1e-12` times the spectral scale; between nodes, the
+//! The guard on the node matrices' own polynomials assumes only that the model
+//! evaluates each entry to within `256 ε` of its value (exact zeros exactly). The
+//! guard on eigenvalues, the inclusion and the exclusion are evaluated in floating
+//! point with allowances for rounding and for an eigenvalue error of `1e-12` times the
+//! spectral scale; between nodes, the
 //! threshold is assumed to stay within a factor 2 of its range at the nodes. A check
 //! speed per piece confirms the interpolation (the declared degrees) to `1e-6`
 //! relative; a wrong claim is the typed [`AnalysisError::SpeedDegrees`]. The

@@ -1,6 +1,7 @@
-//! One piece of the speed range: the characteristic polynomial's values at Chebyshev
-//! nodes (as the eigenvalues there), from which it is known at every speed of the
-//! piece by Lagrange interpolation.
+//! One piece of the speed range: the characteristic polynomial at Chebyshev nodes,
+//! from which it is known at every speed of the piece by Lagrange interpolation; as
+//! balls of its coefficients from the node matrices ([`Piece::light`]), or as the
+//! eigenvalues there ([`Piece::complete`]).
 
 use nalgebra::{Complex, DMatrix};
 
