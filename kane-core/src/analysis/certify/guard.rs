@@ -924,6 +924,88 @@ mod tests {
     }
 
     #[test]
+    fn the_shift_moves_every_root_by_sigma() {
+        // Q with roots z, shifted by σ: P(s) = Q(s + σ) has the roots z - σ (Vieta on
+        // both sides, independently).
+        let z = [
+            Complex::new(-0.3, 2.0),
+            Complex::new(-0.3, -2.0),
+            Complex::new(1.5, 0.0),
+            Complex::new(-4.0, 0.0),
+            Complex::new(0.25, 0.0),
+        ];
+        let sigma = 0.7;
+        let mut c = Vec::new();
+        expand(&z, &mut c);
+        let mut b: Vec<Ball> = c.iter().map(|q| Ball::exact(q.re)).collect();
+        shift(&mut b, sigma);
+        let moved: Vec<Complex<f64>> = z.iter().map(|r| r - sigma).collect();
+        expand(&moved, &mut c);
+        for (got, want) in b.iter().zip(&c) {
+            assert!((got.c - want.re).abs() <= got.r + 1e-12, "{got:?} {want}");
+            assert!(got.r < 1e-12, "{got:?}");
+        }
+    }
+
+    #[test]
+    fn the_guard_from_balls_matches_the_guard_from_eigenvalues() {
+        // The same piece, its guard taken both ways: the guard values agree within
+        // their radii at points across it, and the balls' radii (rigorous, from the
+        // matrices) are the smaller.
+        let a = |v: f64| {
+            DMatrix::from_row_slice(
+                4,
+                4,
+                &[
+                    0.0,
+                    0.0,
+                    1.0,
+                    0.0, //
+                    0.0,
+                    0.0,
+                    0.0,
+                    1.0, //
+                    -4.0,
+                    1.0,
+                    -0.2 * (v - 2.0),
+                    0.1, //
+                    1.0,
+                    -9.0 + v,
+                    0.05,
+                    -0.3,
+                ],
+            )
+        };
+        let piece = super::super::piece::test_piece(a, (1.0, 4.0), (0, 2));
+        let mut f = |v: f64| Ok(a(v));
+        let (light, usable) = Piece::light(
+            &mut f,
+            (1.0, 4.0),
+            (0, 2),
+            crate::analysis::options::Tolerance::default(),
+            &mut crate::analysis::kernel::Work::new(),
+        )
+        .expect("light piece");
+        assert!(usable);
+        let (Made::Ready(by_eig), Made::Ready(by_balls)) =
+            (Guard::of(&piece), Guard::of_coefficients(&light))
+        else {
+            panic!("guards");
+        };
+        let mut s = Scratch::default();
+        for x in [-0.9, -0.3, 0.0, 0.45, 0.8] {
+            let (g1, g2) = (
+                by_eig.values(&piece, x, &mut s),
+                by_balls.values(&light, x, &mut s),
+            );
+            for (p, q) in g1.iter().zip(&g2) {
+                assert!((p.c - q.c).abs() <= p.r + q.r, "{x}: {p:?} {q:?}");
+                assert!(q.r <= p.r, "{x}: {p:?} {q:?}");
+            }
+        }
+    }
+
+    #[test]
     fn routh_counts_roots_in_the_right_half_plane() {
         let mut rows = [Vec::new(), Vec::new()];
         let mut c = Vec::new();
@@ -1066,6 +1148,7 @@ mod tests {
             c: Vec::new(),
             w: Vec::new(),
             coefficients: Vec::new(),
+            pending: Vec::new(),
             roots: Vec::new(),
             strip: (0.0, 0.0),
             omega: 1.0,

@@ -545,13 +545,12 @@ where
             let mut usable = true;
             for (a, b) in pieces(lo, hi, deg, WIDE) {
                 let found = if usable {
-                    let (mut piece, parts) = light_piece(&mut run, (a, b), deg)?;
+                    let (piece, parts) = light_piece(&mut run, (a, b), deg)?;
                     let parts = match parts {
                         Some(parts) => parts,
                         None => {
                             let (parts, ok) = guard_parts(&piece, opts.bracket_rel);
                             usable = ok;
-                            piece.coefficients.clear();
                             parts.unwrap_or_else(|| vec![Part::Undecided(-1.0, 1.0)])
                         }
                     };

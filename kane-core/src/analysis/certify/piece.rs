@@ -26,7 +26,8 @@ const ZERO_ROOT: f64 = 1e-7;
 /// small against the spectral scale) is not marginal: the exclusion resolves it.
 const MARGINAL: f64 = 1e-12;
 
-/// The check speed's coordinate (`2 (3 - √5) / 2 - 1`, away from every node set).
+/// The check speed's coordinate, `2 - √5` (the golden section of `[-1, 1]`, off the
+/// nodes).
 const X_CHECK: f64 = 2.0 * 0.381_966_011_250_105_1 - 1.0;
 
 /// Allowance, relative to each entry, for the rounding of a state matrix as the model
@@ -65,6 +66,9 @@ pub(super) struct Piece {
     /// The characteristic polynomials at the nodes as balls, normalised, descending
     /// (set by [`Piece::light`]; empty otherwise).
     pub coefficients: Vec<Vec<Ball>>,
+    /// Eigenvalues and spectral scales at the nodes and the check speed, computed
+    /// with the matrices where no balls are taken, for [`Piece::complete`].
+    pub pending: Vec<(Vec<Complex<f64>>, f64)>,
     /// The real parts (normalised) over which the verdict's threshold ranges.
     pub strip: (f64, f64),
     /// Beyond this modulus (normalised) no root lies at any speed of the piece.
@@ -213,6 +217,7 @@ impl Piece {
             w: Vec::with_capacity(d),
             roots: Vec::new(),
             coefficients: Vec::new(),
+            pending: Vec::new(),
             strip: (0.0, 0.0),
             omega: 0.0,
             marginal: false,
@@ -228,13 +233,20 @@ impl Piece {
         for &xk in piece.x.iter().chain([&X_CHECK]) {
             let m = state_at(piece.speed(xk))?;
             piece.evaluations += 1;
-            scales.push(work.load(&m, "state matrix")?);
             if let Some(out) = balls.as_deref_mut()
                 && super::guard::tried(m.nrows(), d)
             {
+                scales.push(work.load(&m, "state matrix")?);
                 let mut c = Vec::with_capacity(m.nrows() + 1);
                 berkowitz::charpoly(work.balanced(), m.nrows(), EVALUATION, &mut scratch, &mut c);
                 out.push(c);
+            } else {
+                // No guard on balls at this size: the eigenvalues now (the scale is
+                // theirs), kept for `complete`.
+                let mut ev = Vec::new();
+                let scale = work.eigenvalues(&m, &mut ev)?;
+                scales.push(scale);
+                piece.pending.push((ev, scale));
             }
             mats.push(m);
         }
@@ -280,11 +292,14 @@ impl Piece {
         };
         let x_check = *x_check;
         let scale = self.scale;
-        let mut raw: Vec<(Vec<Complex<f64>>, f64)> = Vec::with_capacity(mats.len() + 1);
-        for m in mats.iter().chain([at_check]) {
-            let mut ev = Vec::new();
-            let s = work.eigenvalues(m, &mut ev)?;
-            raw.push((ev, s));
+        let mut raw = std::mem::take(&mut self.pending);
+        if raw.len() != mats.len() + 1 {
+            raw.clear();
+            for m in mats.iter().chain([at_check]) {
+                let mut ev = Vec::new();
+                let s = work.eigenvalues(m, &mut ev)?;
+                raw.push((ev, s));
+            }
         }
         // Structural zero roots: as many as every speed has.
         let zeros = raw
