@@ -9,7 +9,8 @@
 //! operation is a [`Ball`] operation, so each coefficient is enclosed with every
 //! rounding carried, from entries known to within a relative allowance. `O(n^4)`
 //! operations: meant for the small models whose guard is tried (`guard.rs`), where it
-//! replaces `n + 1` eigenvalue computations per piece by cheaper and rigorous ones.
+//! replaces the eigenvalue computations at a piece's nodes by cheaper and rigorous
+//! ones.
 
 use super::ball::Ball;
 
