@@ -155,42 +155,12 @@ fn without_degrees_the_range_is_sampled_and_reported_uncertified() {
 }
 
 #[test]
-fn a_conservative_system_with_exact_zeros_is_certified_by_its_coefficients() {
-    // x'' + (v^2 - 1) x = 0 in its own coordinates: the damping entry is an exact zero,
-    // so the characteristic polynomial's s coefficient is exactly zero at every node
-    // (a ball of radius zero), and the guard proves the roots on the axis below the
-    // threshold line for every speed above 1: certified, stable there by the verdict.
+fn a_conservative_system_is_sampled_where_its_roots_sit_on_the_axis() {
+    // x'' + (v^2 - 1) x = 0: a real root grows below 1; above, x oscillates forever
+    // (roots on the imaginary axis), which no exclusion separates from the threshold.
     let a = oscillator(|_| 0.0, |v| v * v - 1.0);
     let s = stability(&a, Some((0, 2)), 0.5, 2.0, &StabilityOptions::default()).unwrap();
-    assert!(s.certified(), "{s:?}");
     assert_eq!(s.changes.len(), 1);
-    let c = &s.changes[0];
-    assert_eq!(c.unstable_roots, (1, 0));
-    assert!(close(c.crossing.speed, 1.0, 1e-8));
-    assert!(c.certified_bracket.is_some());
-    assert!(s.evaluations < 40, "{}", s.evaluations);
-}
-
-#[test]
-fn a_conservative_system_is_sampled_where_its_roots_sit_on_the_axis() {
-    // The same oscillator in coordinates mixed by a constant similarity T: the zero
-    // damping is now a cancellation. With the default threshold (1e-10 of the scale)
-    // the balls (radii of rounding size) still separate the roots from it: certified.
-    // With a threshold below the rounding of the entries, nothing separates roots on
-    // the axis from the threshold line just above it: those speeds are sampled.
-    let b = oscillator(|_| 0.0, |v| v * v - 1.0);
-    let t = DMatrix::from_row_slice(2, 2, &[1.0, 0.3, 0.2, 1.0]);
-    let ti = t.clone().try_inverse().unwrap();
-    let a = move |v: f64| b(v).map(|m| &t * m * &ti);
-    let s = stability(&a, Some((0, 2)), 0.5, 2.0, &StabilityOptions::default()).unwrap();
-    assert!(s.certified(), "{s:?}");
-    assert_eq!(s.changes.len(), 1);
-    let opts = StabilityOptions {
-        tolerance: Tolerance::Relative(1e-15),
-        ..StabilityOptions::default()
-    };
-    let s = stability(&a, Some((0, 2)), 0.5, 2.0, &opts).unwrap();
-    assert_eq!(s.changes.len(), 1, "{s:?}");
     let c = &s.changes[0];
     assert_eq!(c.unstable_roots, (1, 0));
     assert!(close(c.crossing.speed, 1.0, 1e-8));

@@ -29,10 +29,18 @@ pub(super) struct Scratch {
 }
 
 /// The coefficients (descending, `out[0] = 1`) of `det(s I - A)` for the `n × n`
-/// column-major `a`, each entry known to within `rel` times its modulus.
-pub(super) fn charpoly(a: &[f64], n: usize, rel: f64, s: &mut Scratch, out: &mut Vec<Ball>) {
+/// column-major `a`, each entry known to within `rel` times its modulus plus `floor`
+/// (`(rel, floor)`: an entry computed with cancellation is off by more than its own
+/// size allows).
+pub(super) fn charpoly(
+    a: &[f64],
+    n: usize,
+    (rel, floor): (f64, f64),
+    s: &mut Scratch,
+    out: &mut Vec<Ball>,
+) {
     s.a.clear();
-    s.a.extend(a.iter().map(|&x| Ball::new(x, rel * x.abs())));
+    s.a.extend(a.iter().map(|&x| Ball::new(x, rel * x.abs() + floor)));
     let at = |i: usize, j: usize| i + j * n;
     out.clear();
     out.push(Ball::exact(1.0));
@@ -76,6 +84,23 @@ pub(super) fn charpoly(a: &[f64], n: usize, rel: f64, s: &mut Scratch, out: &mut
     }
 }
 
+/// True when `b` is `a` with every entry scaled by a power of two and no bit lost:
+/// the same mantissa, both normal (or both zero). Balancing then was an exact
+/// similarity.
+pub(super) fn exactly_scaled(a: &[f64], b: &[f64]) -> bool {
+    const MANTISSA: u64 = (1 << 52) - 1;
+    a.iter().zip(b).all(|(&x, &y)| {
+        if x == 0.0 || y == 0.0 {
+            x == y
+        } else {
+            x.is_normal()
+                && y.is_normal()
+                && x.signum() == y.signum()
+                && x.to_bits() & MANTISSA == y.to_bits() & MANTISSA
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -112,7 +137,13 @@ mod tests {
         let ti = t.clone().try_inverse().unwrap();
         let a = &t * DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&z)) * ti;
         let mut out = Vec::new();
-        charpoly(a.as_slice(), n, 1e-13, &mut Scratch::default(), &mut out);
+        charpoly(
+            a.as_slice(),
+            n,
+            (1e-13, 0.0),
+            &mut Scratch::default(),
+            &mut out,
+        );
         let want = from_roots(&z);
         assert_eq!(out.len(), n + 1);
         for (b, w) in out.iter().zip(&want) {
@@ -123,11 +154,30 @@ mod tests {
         // the exact one (of the unrounded matrix) is missed by at least one ball.
         let exact = [[2.0, 1.0], [1.0, 2.0]];
         let m = DMatrix::from_fn(2, 2, |i, j| exact[i][j]);
-        charpoly(m.as_slice(), 2, 0.0, &mut Scratch::default(), &mut out);
+        charpoly(
+            m.as_slice(),
+            2,
+            (0.0, 0.0),
+            &mut Scratch::default(),
+            &mut out,
+        );
         let want = [1.0, -4.0, 3.0];
         for (b, w) in out.iter().zip(want) {
             assert_eq!(b.c, w);
         }
+    }
+
+    #[test]
+    fn exact_scaling_is_told_from_lost_bits() {
+        let a = [3.0, -0.1, 0.0, 1e-300];
+        assert!(exactly_scaled(&a, &[6.0, -0.025, 0.0, 4e-300]));
+        // Through the subnormal range and back: bits lost.
+        let through = (1e-300 * 1e-10) * 1e10;
+        assert_ne!(through, 1e-300);
+        assert!(!exactly_scaled(&a, &[3.0, -0.1, 0.0, through]));
+        assert!(!exactly_scaled(&a, &[3.0, 0.1, 0.0, 1e-300]));
+        assert!(!exactly_scaled(&a, &[3.0, -0.1, 1e-3, 1e-300]));
+        assert!(!exactly_scaled(&a, &[3.0, -0.1, 0.0, 1e-310]));
     }
 
     #[test]
@@ -144,7 +194,13 @@ mod tests {
         for n in 1..=7 {
             let a = DMatrix::from_fn(n, n, |_, _| next());
             let mut out = Vec::new();
-            charpoly(a.as_slice(), n, 0.0, &mut Scratch::default(), &mut out);
+            charpoly(
+                a.as_slice(),
+                n,
+                (0.0, 0.0),
+                &mut Scratch::default(),
+                &mut out,
+            );
             let mut b = DMatrix::<f64>::identity(n, n);
             let mut c = vec![1.0];
             for k in 1..=n {

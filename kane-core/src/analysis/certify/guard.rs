@@ -384,8 +384,12 @@ impl Guard {
     }
 
     /// The guards of a piece from its node polynomials' balls ([`Piece::light`]): no
-    /// eigenvalue allowance, the balls' radii instead, with the weights' and the node
-    /// speeds' rounding (`(|jlo| + d + 4) ε` relative).
+    /// eigenvalue allowance, the balls' radii instead, with the weights' rounding
+    /// (`(|jlo| + 4) ε` relative) and the node speeds': each matrix is evaluated at the
+    /// rounded speed, within `δ = 4 ε max(|a|, |b|) / half` of its node in the piece's
+    /// coordinate, so each interpolated value is off by at most `δ` times the
+    /// interpolant's slope, at most `(D - 1)^2 Λ max_k |value_k|` by Markov's and
+    /// Lebesgue's inequalities.
     pub fn of_coefficients(piece: &Piece) -> Made {
         let d = piece.x.len();
         let m = piece.coefficients.first().map_or(0, |c| c.len() - 1);
@@ -403,9 +407,14 @@ impl Guard {
             Vec::with_capacity(d * (m + 1)),
             Vec::with_capacity(d * (m + 1)),
         ];
-        let rel = f64::from(piece.jlo.unsigned_abs() + 4 + d as u32) * f64::EPSILON;
+        let rel = f64::from(piece.jlo.unsigned_abs() + 4) * f64::EPSILON;
+        let half = 0.5 * (piece.b - piece.a);
+        let delta = 4.0 * f64::EPSILON * piece.a.abs().max(piece.b.abs()) / half;
+        let lebesgue = 2.0 / std::f64::consts::PI * ((d + 1) as f64).ln() + 1.0;
+        let markov = ((d - 1) * (d - 1)) as f64 * lebesgue * delta;
         let mut b = Vec::with_capacity(m + 1);
         for (e, &sigma) in [piece.strip.0, piece.strip.1].iter().enumerate() {
+            let start = coef[e].len();
             for (node, &w) in piece.coefficients.iter().zip(&piece.w) {
                 b.clear();
                 b.extend_from_slice(node);
@@ -413,7 +422,22 @@ impl Guard {
                 for bj in &b {
                     let c = bj.c * w;
                     coef[e].push(c);
-                    err[e].push((bj.r * w + rel * c.abs()) * (1.0 + 4.0 * f64::EPSILON));
+                    err[e]
+                        .push((bj.r * w + rel * (c.abs() + bj.r * w)) * (1.0 + 4.0 * f64::EPSILON));
+                }
+            }
+            // The node speeds' rounding, per coefficient: the largest value over the
+            // nodes (radius included) times the slope bound.
+            for j in 0..=m {
+                let biggest = (0..d)
+                    .map(|k| {
+                        let i = start + k * (m + 1) + j;
+                        coef[e][i].abs() + err[e][i]
+                    })
+                    .fold(0.0, f64::max);
+                let extra = markov * biggest * (1.0 + 8.0 * f64::EPSILON);
+                for k in 0..d {
+                    err[e][start + k * (m + 1) + j] += extra;
                 }
             }
         }

@@ -228,17 +228,32 @@ impl Piece {
         };
         // The matrices and spectral scales at the nodes, then at the check speed.
         let mut scales = Vec::with_capacity(d + 1);
-        let mut mats = Vec::with_capacity(d + 1);
+        let mut mats: Vec<DMatrix<f64>> = Vec::with_capacity(d + 1);
         let mut scratch = berkowitz::Scratch::default();
+        let mut exact = true;
         for &xk in piece.x.iter().chain([&X_CHECK]) {
             let m = state_at(piece.speed(xk))?;
             piece.evaluations += 1;
+            if let Some(first) = mats.first() {
+                super::super::check::shape(&m, first.nrows(), first.ncols(), "state matrix")?;
+            }
             if let Some(out) = balls.as_deref_mut()
                 && super::guard::tried(m.nrows(), d)
             {
-                scales.push(work.load(&m, "state matrix")?);
+                let scale = work.load(&m, "state matrix")?;
+                scales.push(scale);
+                // Balancing is an exact similarity unless an entry passed through
+                // the subnormal range; then the balls are not taken.
+                exact &= berkowitz::exactly_scaled(m.as_slice(), work.balanced());
                 let mut c = Vec::with_capacity(m.nrows() + 1);
-                berkowitz::charpoly(work.balanced(), m.nrows(), EVALUATION, &mut scratch, &mut c);
+                let floor = EVALUATION * scale;
+                berkowitz::charpoly(
+                    work.balanced(),
+                    m.nrows(),
+                    (EVALUATION, floor),
+                    &mut scratch,
+                    &mut c,
+                );
                 out.push(c);
             } else {
                 // No guard on balls at this size: the eigenvalues now (the scale is
@@ -252,9 +267,14 @@ impl Piece {
         }
         let scale = scales.iter().copied().fold(0.0, f64::max);
         piece.scale = if scale > 0.0 { scale } else { 1.0 };
-        // The balls normalised: coefficient j times (1 / scale)^j.
+        if !exact && let Some(out) = balls.as_deref_mut() {
+            out.clear();
+        }
+        // The balls normalised: coefficient j times (1 / scale)^j, the quotient's
+        // rounding in the ball.
         if let Some(out) = balls {
-            let f = Ball::exact(1.0 / piece.scale);
+            let q = 1.0 / piece.scale;
+            let f = Ball::new(q, f64::EPSILON * q);
             for c in out.iter_mut() {
                 let mut power = Ball::exact(1.0);
                 for (j, cj) in c.iter_mut().enumerate() {
