@@ -20,7 +20,8 @@
 //!   polynomials in the speed, evaluated from the nodes' coefficients in
 //!   midpoint-radius arithmetic (every rounding carried), at both edges of the
 //!   threshold strip. The nodes' coefficients come first from the node matrices
-//!   themselves (`berkowitz.rs`, no eigenvalues, each entry within `256 ε`); only
+//!   themselves (`berkowitz.rs`, no eigenvalues, each entry within `256 ε` of itself
+//!   and of the spectral scale); only
 //!   where the guard on them leaves part of a piece undecided are the node
 //!   eigenvalues computed, and the guard tried again on their coefficients with the
 //!   eigenvalues' allowance. Bernstein coefficients of their
@@ -62,7 +63,8 @@
 //! # What is certified, and what is not
 //!
 //! The guard on the node matrices' own polynomials assumes only that the model
-//! evaluates each entry to within `256 ε` of its value (exact zeros exactly). The
+//! evaluates each entry to within `256 ε` of its value plus `256 ε` of the matrix's
+//! spectral scale. The
 //! guard on eigenvalues, the inclusion and the exclusion are evaluated in floating
 //! point with allowances for rounding and for an eigenvalue error of `1e-12` times the
 //! spectral scale; between nodes, the
