@@ -326,6 +326,26 @@ pub(super) fn tried(m: usize, d: usize) -> bool {
     degree(m, d) <= MAX_DEGREE
 }
 
+/// What the guard of a degree-`m` polynomial on `d` nodes is when there is none to
+/// build (no root, or a degree not tried).
+fn unbuilt(m: usize, d: usize) -> Option<Made> {
+    if m == 0 {
+        Some(Made::NoRoots)
+    } else if !tried(m, d) {
+        Some(Made::TooHigh)
+    } else {
+        None
+    }
+}
+
+/// Per strip edge, empty buffers for the node coefficients and their error bounds.
+#[allow(clippy::type_complexity)]
+fn buffers(m: usize, d: usize) -> ([Vec<f64>; 2], [Vec<f64>; 2]) {
+    let len = d * (m + 1);
+    let two = || [Vec::with_capacity(len), Vec::with_capacity(len)];
+    (two(), two())
+}
+
 /// `P(s) = Q(s + σ)` in place (descending coefficients), by repeated synthetic
 /// division.
 fn shift(b: &mut [Ball], sigma: f64) {
@@ -343,20 +363,10 @@ impl Guard {
     pub fn of(piece: &Piece) -> Made {
         let d = piece.x.len();
         let m = piece.roots.first().map_or(0, Vec::len);
-        if m == 0 {
-            return Made::NoRoots;
+        if let Some(made) = unbuilt(m, d) {
+            return made;
         }
-        if !tried(m, d) {
-            return Made::TooHigh;
-        }
-        let mut coef = [
-            Vec::with_capacity(d * (m + 1)),
-            Vec::with_capacity(d * (m + 1)),
-        ];
-        let mut err = [
-            Vec::with_capacity(d * (m + 1)),
-            Vec::with_capacity(d * (m + 1)),
-        ];
+        let (mut coef, mut err) = buffers(m, d);
         let (mut c, mut shifted) = (Vec::new(), Vec::new());
         let (mut lo, mut hi, mut mods) = (Vec::new(), Vec::new(), Vec::new());
         let edges = [piece.strip.0, piece.strip.1];
@@ -393,20 +403,10 @@ impl Guard {
     pub fn of_coefficients(piece: &Piece) -> Made {
         let d = piece.x.len();
         let m = piece.coefficients.first().map_or(0, |c| c.len() - 1);
-        if m == 0 {
-            return Made::NoRoots;
+        if let Some(made) = unbuilt(m, d) {
+            return made;
         }
-        if !tried(m, d) {
-            return Made::TooHigh;
-        }
-        let mut coef = [
-            Vec::with_capacity(d * (m + 1)),
-            Vec::with_capacity(d * (m + 1)),
-        ];
-        let mut err = [
-            Vec::with_capacity(d * (m + 1)),
-            Vec::with_capacity(d * (m + 1)),
-        ];
+        let (mut coef, mut err) = buffers(m, d);
         let rel = f64::from(piece.jlo.unsigned_abs() + 4) * f64::EPSILON;
         let half = 0.5 * (piece.b - piece.a);
         let delta = 4.0 * f64::EPSILON * piece.a.abs().max(piece.b.abs()) / half;
@@ -444,12 +444,10 @@ impl Guard {
         Guard::ready(m, d, coef, err)
     }
 
-    /// The guard from its node data, when its degree is tried.
+    /// The guard from its node data (its degree tried).
     fn ready(m: usize, d: usize, coef: [Vec<f64>; 2], err: [Vec<f64>; 2]) -> Made {
+        // (The degree is tried: `unbuilt` checked it.)
         let n = degree(m, d);
-        if n > MAX_DEGREE {
-            return Made::TooHigh;
-        }
         let Some(tables) = Tables::of(n) else {
             return Made::TooHigh;
         };

@@ -165,7 +165,6 @@ impl Piece {
         };
         let coefficients = balls;
         let n = check.len() - 1;
-        let x_check = X_CHECK;
         let usable = coefficients
             .iter()
             .chain([&check])
@@ -173,7 +172,7 @@ impl Piece {
         if !usable {
             return Ok((piece, false));
         }
-        piece.verify_coefficients(x_check, &coefficients, &check, (jlo, jhi))?;
+        piece.verify_coefficients(X_CHECK, &coefficients, &check, (jlo, jhi))?;
         piece.coefficients = coefficients;
         Ok((piece, true))
     }
@@ -405,14 +404,19 @@ impl Piece {
                 Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
             );
             if wrong {
-                return Err(AnalysisError::SpeedDegrees {
-                    lo: degrees.0,
-                    hi: degrees.1,
-                    speed: self.speed(x),
-                });
+                return Err(self.wrong_degrees(x, degrees));
             }
         }
         Ok(())
+    }
+
+    /// The error for declared degrees that do not interpolate at the coordinate `x`.
+    fn wrong_degrees(&self, x: f64, (lo, hi): (i32, i32)) -> AnalysisError {
+        AnalysisError::SpeedDegrees {
+            lo,
+            hi,
+            speed: self.speed(x),
+        }
     }
 
     /// `W(v) = (v / b)^(-jlo)`.
@@ -456,11 +460,7 @@ impl Piece {
                     .partial_cmp(&(CHECK * (size + direct.norm())))
                     != Some(std::cmp::Ordering::Less);
             if wrong {
-                return Err(AnalysisError::SpeedDegrees {
-                    lo: degrees.0,
-                    hi: degrees.1,
-                    speed: self.speed(x),
-                });
+                return Err(self.wrong_degrees(x, degrees));
             }
         }
         Ok(())
