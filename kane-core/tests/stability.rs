@@ -454,3 +454,76 @@ fn nearly_equal_slow_roots_are_certified_by_root_inclusion() {
         assert!(4 * s.boxes <= 5 * boxes, "{} > {boxes}", s.boxes);
     }
 }
+
+#[test]
+fn crossings_narrowed_on_the_guard_agree_with_the_eigenvalue_search_in_their_brackets() {
+    // Where the guard on the node polynomials decides a piece, each change between two
+    // certified counts is narrowed on the guard itself, with a matrix at the bracket's
+    // middle (its threshold) and the eigenvalues at its unstable end only. A second
+    // path: the sampled eigenvalue search inside each certified bracket.
+    let cubic = oscillator(|v| (v - 1.5) * (v - 2.0) * (v - 7.0) / 10.0, |_| 4.0);
+    let real = oscillator(|_| 1.0, |v| (v - 3.0) * (v - 5.0));
+    let quartic = |v: f64| -> R { Ok(companion([1.0, 3.0, v, 1.0])) };
+    let two = |v: f64| -> R {
+        let mut m = DMatrix::zeros(4, 4);
+        m[(0, 1)] = 1.0;
+        m[(1, 0)] = -1.0;
+        m[(1, 1)] = v - 2.0;
+        m[(2, 3)] = 1.0;
+        m[(3, 2)] = -9.0;
+        m[(3, 3)] = v - 2.5;
+        Ok(m)
+    };
+    // The last (0 -> 2 -> 4 roots) is left in part to the root inclusion: only its
+    // changes are checked.
+    type Case<'a> = (&'a dyn Fn(f64) -> R, (i32, i32), f64, f64, Option<usize>);
+    let cases: [Case; 4] = [
+        (&cubic, (0, 3), 1.0, 10.0, Some(4)),
+        (&real, (0, 2), 1.0, 8.0, Some(3)),
+        (&quartic, (0, 1), 0.1, 5.0, Some(2)),
+        (&two, (0, 2), 1.0, 3.0, None),
+    ];
+    let opts = StabilityOptions::default();
+    for (i, (a, deg, lo, hi, nodes)) in cases.into_iter().enumerate() {
+        let s = stability(a, Some(deg), lo, hi, &opts).unwrap();
+        assert!(s.certified() && s.unresolved.is_empty(), "case {i}: {s:?}");
+        assert!(!s.changes.is_empty(), "case {i}");
+        for c in &s.changes {
+            let (b1, b2) = c.certified_bracket.unwrap();
+            let (x1, x2) = c.crossing.bracket;
+            assert!(b1 <= x1 && x2 <= b2, "case {i}: {c:?}");
+            assert!(x2 - x1 <= opts.rel_tol * x2, "case {i}: {c:?}");
+            // The eigenvalues' counts at the narrowed bracket's ends.
+            let ends = (count(&a(x1).unwrap()), count(&a(x2).unwrap()));
+            assert_eq!(ends, c.unstable_roots, "case {i}: {c:?}");
+            // A change of the verdict: the eigenvalue search on the certified
+            // bracket, from a little outside.
+            if c.destabilises() || c.stabilises() {
+                let (w1, w2) = (b1 * (1.0 - 1e-7), b2 * (1.0 + 1e-7));
+                let e = critical_speed(a, w1, w2, &CriticalSpeedOptions::default()).unwrap();
+                assert!(
+                    close(c.crossing.speed, e.speed, 1e-9),
+                    "case {i}: {c:?} {e:?}"
+                );
+                assert!(
+                    close(c.crossing.frequency_hz, e.frequency_hz, 1e-6),
+                    "case {i}"
+                );
+            }
+            let up = c.unstable_roots.1 > c.unstable_roots.0;
+            assert_eq!(up, c.crossing.direction == Direction::BecomesUnstable);
+        }
+        // One piece decided by the guard: its nodes and check speed, both ends, and
+        // per change a matrix for the threshold and the eigenvalues at one end; none
+        // at the brackets' other ends.
+        if let Some(nodes) = nodes {
+            assert_eq!((s.boxes, s.inclusion_tests), (0, 0), "case {i}");
+            let most = nodes + 1 + 2 + 2 * s.changes.len();
+            assert!(
+                s.evaluations <= most,
+                "case {i}: {} > {most}",
+                s.evaluations
+            );
+        }
+    }
+}

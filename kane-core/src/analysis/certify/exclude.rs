@@ -23,6 +23,7 @@
 
 use nalgebra::Complex;
 
+use super::Change;
 use super::piece::Piece;
 
 /// Allowance (normalised) for the error of the computed eigenvalues at the nodes: about
@@ -47,14 +48,39 @@ pub(super) struct Segment {
     pub hi: f64,
     /// What is known.
     pub kind: Kind,
+    /// Of a certified part, the number of roots above the threshold on it, where the
+    /// guard's Routh counts on balls decided it.
+    pub count: Option<usize>,
+    /// Of a bracket, its change of the count, narrowed on the guard (see
+    /// [`Guard::crossing`](super::guard::Guard::crossing)).
+    pub change: Option<Change>,
 }
 
 /// Appends the part of the range that ends at `hi`, merged with the last part when
 /// of the same kind.
 pub(super) fn push_segment(out: &mut Vec<Segment>, hi: f64, kind: Kind) {
+    push(
+        out,
+        Segment {
+            hi,
+            kind,
+            count: None,
+            change: None,
+        },
+    );
+}
+
+/// Appends a segment, merged with the last one when of the same kind and neither
+/// holds a change (the count kept where both have the same).
+pub(super) fn push(out: &mut Vec<Segment>, s: Segment) {
     match out.last_mut() {
-        Some(last) if last.kind == kind => last.hi = hi,
-        _ => out.push(Segment { hi, kind }),
+        Some(last) if last.kind == s.kind && last.change.is_none() && s.change.is_none() => {
+            last.hi = s.hi;
+            if last.count != s.count {
+                last.count = None;
+            }
+        }
+        _ => out.push(s),
     }
 }
 

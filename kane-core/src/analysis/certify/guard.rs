@@ -46,8 +46,9 @@ use std::rc::Rc;
 /// What the guard made of a part of the piece (normalised coordinates).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Part {
-    /// No root in the threshold strip at any speed of `[x1, x2]`.
-    Certified(f64, f64),
+    /// No root in the threshold strip at any speed of `[x1, x2]`; with the number of
+    /// roots above it there, where Routh counts on the balls decided it.
+    Certified(f64, f64, Option<usize>),
     /// A zero of a guard inside, or a root inside the strip; narrower than the
     /// bracket width.
     Bracket(f64, f64),
@@ -59,7 +60,7 @@ impl Part {
     /// The part's ends (normalised coordinates).
     pub fn ends(&self) -> (f64, f64) {
         match *self {
-            Part::Certified(a, b) | Part::Bracket(a, b) | Part::Undecided(a, b) => (a, b),
+            Part::Certified(a, b, _) | Part::Bracket(a, b) | Part::Undecided(a, b) => (a, b),
         }
     }
 
@@ -75,6 +76,9 @@ impl Part {
 
 /// Intervals narrower than this (relative to their upper speed) are not split further.
 const FINEST: f64 = 1e-5;
+
+/// Secant steps at most in [`Guard::crossing`] (each two evaluations).
+const STEPS: usize = 12;
 
 /// Levels of splitting at most below a piece.
 const MAX_DEPTH: usize = 40;
@@ -559,16 +563,91 @@ impl Guard {
         Ball::new(ell * sum, (ell.abs() * rad + round * size) * up)
     }
 
-    /// True when no root lies inside the strip at `x` (Routh counts at both edges
-    /// agree); false when they differ or cannot be decided.
-    fn strip_empty(&self, piece: &Piece, x: f64, s: &mut Scratch) -> bool {
+    /// The number of roots above the strip at `x` when none lies inside it (Routh
+    /// counts at both edges agree); `None` when they differ or cannot be decided.
+    fn strip_empty(&self, piece: &Piece, x: f64, s: &mut Scratch) -> Option<usize> {
         piece.basis(x, &mut s.basis);
         let mut counts = [None; 2];
         for (e, count) in counts.iter_mut().enumerate() {
             self.coefficients(&s.basis, e, &mut s.coef);
             *count = Guard::routh_count(&s.coef, &mut s.rows);
         }
-        matches!(counts, [Some(a), Some(b)] if a == b)
+        match counts {
+            [Some(a), Some(b)] if a == b => Some(a),
+            _ => None,
+        }
+    }
+
+    /// The guard at `x` on the line `Re s = line` (normalised, inside the strip): the
+    /// centre of `g0` (`kind` 0) or of `g1` (`kind` 1), from the lower edge's
+    /// coefficients shifted by `line - σ1`.
+    fn on_line(&self, piece: &Piece, x: f64, kind: usize, line: f64, s: &mut Scratch) -> f64 {
+        piece.basis(x, &mut s.basis);
+        self.coefficients(&s.basis, 0, &mut s.coef);
+        shift(&mut s.coef, line - piece.strip.0);
+        if kind == 0 {
+            s.coef[self.m].c
+        } else {
+            hurwitz(&s.coef, &mut s.h).c
+        }
+    }
+
+    /// Narrows the crossing of the line `Re s = line` inside a bracket `[x1, x2]` of
+    /// the guard's (where it is the only change of the count): the zero of `g0`
+    /// (`kind` 0, a real root) or `g1` (`kind` 1, a pair) on that line, by secant
+    /// steps each confirmed by the signs two points a target width apart around it,
+    /// to a bracket narrower than `rel_tol` of its upper speed. On the interpolant,
+    /// which is the characteristic polynomial up to rounding: the same zero as the
+    /// margins of either [`Route`](super::Route), to floating-point accuracy (as
+    /// theirs), with no matrix evaluated. `None` when the signs at the ends do not
+    /// differ or the steps stall.
+    pub fn crossing(
+        &self,
+        piece: &Piece,
+        (x1, x2): (f64, f64),
+        kind: usize,
+        line: f64,
+        rel_tol: f64,
+    ) -> Option<(f64, f64)> {
+        let mut s = Scratch::default();
+        let mut f = |x: f64| self.on_line(piece, x, kind, line, &mut s);
+        let half = 0.5 * (piece.b - piece.a);
+        let (mut lo, mut hi) = (x1, x2);
+        let (mut flo, mut fhi) = (f(lo), f(hi));
+        let s1 = flo.signum();
+        if !(flo != 0.0 && fhi != 0.0 && fhi.signum() == -s1 && half > 0.0) {
+            return None;
+        }
+        for _ in 0..STEPS {
+            if piece.speed(hi) - piece.speed(lo) <= rel_tol * piece.speed(hi) {
+                return Some((lo, hi));
+            }
+            let mut r = (lo * fhi - hi * flo) / (fhi - flo);
+            if !(r > lo && r < hi) {
+                r = 0.5 * (lo + hi);
+            }
+            let delta = 0.4 * rel_tol * piece.speed(r) / half;
+            let mut moved = false;
+            for y in [r - delta, r + delta] {
+                if !(y > lo && y < hi) {
+                    continue;
+                }
+                let fy = f(y);
+                if fy == 0.0 || !fy.is_finite() {
+                    continue;
+                }
+                moved = true;
+                if fy.signum() == s1 {
+                    (lo, flo) = (y, fy);
+                } else {
+                    (hi, fhi) = (y, fy);
+                }
+            }
+            if !moved {
+                return None;
+            }
+        }
+        None
     }
 
     /// A guard on an interval from its values at the interval's Chebyshev points: the
@@ -849,8 +928,8 @@ impl Guard {
         s: &mut Scratch,
         out: &mut Vec<Part>,
     ) {
-        if self.strip_empty(piece, 0.5 * (x1 + x2), s) {
-            out.push(Part::Certified(x1, x2));
+        if let Some(count) = self.strip_empty(piece, 0.5 * (x1 + x2), s) {
+            out.push(Part::Certified(x1, x2, Some(count)));
         } else if piece.speed(x2) - piece.speed(x1) <= bracket_rel * piece.speed(x2) {
             out.push(Part::Bracket(x1, x2));
         } else {

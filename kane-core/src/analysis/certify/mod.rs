@@ -108,7 +108,7 @@ use super::kernel::Work;
 use super::options::{CriticalSpeedOptions, Crossing, Direction, Tolerance};
 use super::routh::critical_speed_routh;
 use super::search::{Sample, itp};
-use exclude::{Kind, Segment, exclude, push_segment};
+use exclude::{Kind, Segment, exclude, push, push_segment};
 use guard::{Guard, Made, Part};
 use piece::Piece;
 
@@ -325,6 +325,15 @@ struct Count {
 }
 
 impl Count {
+    /// A count the guard certified, without eigenvalues.
+    fn bare(above: usize) -> Count {
+        Count {
+            above,
+            margins: Vec::new(),
+            roots: Vec::new(),
+        }
+    }
+
     /// The `k`-th largest root (1-based), of a pair the member with `Im >= 0`.
     fn root(&self, k: usize) -> Complex<f64> {
         let z = self
@@ -542,27 +551,42 @@ where
             // standard pieces, by the guard where it decides there and the exclusion
             // elsewhere.
             let mut parts: Vec<(f64, f64)> = Vec::new();
-            let mut ranges: Vec<(f64, f64, Option<Kind>)> = Vec::new();
+            let mut ranges: Vec<Range> = Vec::new();
             // A model whose guard degree is too high says so on its first piece.
             let mut usable = true;
             for (a, b) in pieces(lo, hi, deg, WIDE) {
-                let found = if usable {
-                    let (piece, parts) = light_piece(&mut run, (a, b), deg)?;
-                    let parts = match parts {
-                        Some(parts) => parts,
+                let found: Vec<Range> = if usable {
+                    let (piece, segs) = light_piece(&mut run, (a, b), deg)?;
+                    match segs {
+                        Some(segs) => {
+                            let mut from = piece.a;
+                            segs.into_iter()
+                                .map(|s| {
+                                    let r = (from, s.hi, Some(s));
+                                    from = s.hi;
+                                    r
+                                })
+                                .collect()
+                        }
                         None => {
                             let (parts, ok) = guard_parts(&piece, opts.bracket_rel);
                             usable = ok;
-                            parts.unwrap_or_else(|| vec![Part::Undecided(-1.0, 1.0)])
+                            parts
+                                .unwrap_or_else(|| vec![Part::Undecided(-1.0, 1.0)])
+                                .into_iter()
+                                .map(|p| {
+                                    let (x1, x2) = p.ends();
+                                    let seg = p.kind().map(|kind| Segment {
+                                        hi: piece.speed(x2),
+                                        kind,
+                                        count: None,
+                                        change: None,
+                                    });
+                                    (piece.speed(x1), piece.speed(x2), seg)
+                                })
+                                .collect()
                         }
-                    };
-                    parts
-                        .into_iter()
-                        .map(|p| {
-                            let (x1, x2) = p.ends();
-                            (piece.speed(x1), piece.speed(x2), p.kind())
-                        })
-                        .collect()
+                    }
                 } else {
                     vec![(a, b, None)]
                 };
@@ -575,16 +599,16 @@ where
                     }
                 }
             }
-            for (a, b, kind) in &ranges {
-                if kind.is_none() {
+            for (a, b, seg) in &ranges {
+                if seg.is_none() {
                     parts.extend(pieces(*a, *b, deg, STANDARD));
                 }
             }
             let count = parts.len();
             let mut next = parts.into_iter().enumerate().peekable();
-            for (_, b, kind) in ranges {
-                if let Some(kind) = kind {
-                    push_segment(&mut segments, b, kind);
+            for (_, b, seg) in ranges {
+                if let Some(seg) = seg {
+                    push(&mut segments, seg);
                     continue;
                 }
                 while let Some(&(i, (pa, pb))) = next.peek() {
@@ -592,11 +616,10 @@ where
                         break;
                     }
                     next.next();
-                    let (piece, parts) = light_piece(&mut run, (pa, pb), deg)?;
-                    if let Some(parts) = parts {
-                        for p in parts {
-                            let kind = p.kind().unwrap_or(Kind::Uncertified);
-                            push_segment(&mut segments, piece.speed(p.ends().1), kind);
+                    let (piece, segs) = light_piece(&mut run, (pa, pb), deg)?;
+                    if let Some(segs) = segs {
+                        for s in segs {
+                            push(&mut segments, s);
                         }
                         continue;
                     }
@@ -612,34 +635,136 @@ where
                 }
             }
         }
-        None => segments.push(Segment {
-            hi,
-            kind: Kind::Uncertified,
-        }),
+        None => push_segment(&mut segments, hi, Kind::Uncertified),
     }
     assemble(&mut run, lo, hi, &segments, spent)
 }
 
-/// The piece `[a, b]`, with its guard's parts when the guard on the node polynomials'
-/// balls ([`Piece::light`]) decides all of it: no eigenvalue is computed then.
-/// Otherwise the piece is completed (eigenvalues at its nodes) and `None` returned.
+/// A range the guard's wide pieces left: its ends (speeds) and, where decided, its
+/// segment.
+type Range = (f64, f64, Option<Segment>);
+
+/// The piece `[a, b]`, with its guard's segments when the guard on the node
+/// polynomials' balls ([`Piece::light`]) decides all of it: no eigenvalue is computed
+/// at its nodes then, and the certified parts carry their counts, the brackets between
+/// different counts their changes ([`guard_changes`]). Otherwise the piece is
+/// completed (eigenvalues at its nodes) and `None` returned.
 fn light_piece(
     run: &mut Run<'_>,
     (a, b): (f64, f64),
     deg: (i32, i32),
-) -> Result<(Piece, Option<Vec<Part>>)> {
+) -> Result<(Piece, Option<Vec<Segment>>)> {
     let (mut piece, light) =
         Piece::light(run.state_at, (a, b), deg, run.opts.tolerance, &mut run.work)?;
     run.evaluations += piece.evaluations;
     if light && let Made::Ready(g) = Guard::of_coefficients(&piece) {
         let parts = g.cover(&piece, run.opts.bracket_rel);
         if parts.iter().all(|p| p.kind().is_some()) {
-            return Ok((piece, Some(parts)));
+            let segs = guard_changes(run, &piece, &g, &parts)?;
+            return Ok((piece, Some(segs)));
         }
     }
     piece.coefficients.clear();
     piece.complete(&mut run.work, deg)?;
     Ok((piece, None))
+}
+
+/// The segments of a piece the guard on balls decided: each certified part with its
+/// count; each bracket between two certified parts of different counts with its
+/// change, narrowed on the guard at the verdict's threshold line of a speed inside
+/// it ([`Guard::crossing`]: `g0` for a change by one root, `g1` by a pair) and its
+/// root from the eigenvalues at the bracket's unstable end, where they confirm the
+/// count there. A bracket where any of that fails keeps no change, and
+/// [`assemble`] narrows it on the matrices as before.
+fn guard_changes(
+    run: &mut Run<'_>,
+    piece: &Piece,
+    guard: &Guard,
+    parts: &[Part],
+) -> Result<Vec<Segment>> {
+    let mut out: Vec<Segment> = Vec::with_capacity(parts.len());
+    let count = |p: Option<&Part>| match p {
+        Some(Part::Certified(_, _, c)) => *c,
+        _ => None,
+    };
+    for (i, p) in parts.iter().enumerate() {
+        let (x1, x2) = p.ends();
+        let mut seg = Segment {
+            hi: piece.speed(x2),
+            kind: p.kind().unwrap_or(Kind::Uncertified),
+            count: count(Some(p)),
+            change: None,
+        };
+        let sides = (
+            count(i.checked_sub(1).and_then(|j| parts.get(j))),
+            count(parts.get(i + 1)),
+        );
+        if let (Part::Bracket(..), (Some(nx), Some(ny))) = (p, sides)
+            && nx != ny
+        {
+            seg.change = guard_change(run, piece, guard, (x1, x2), (nx, ny))?;
+        }
+        out.push(seg);
+    }
+    Ok(out)
+}
+
+/// The change of a guard's bracket `[x1, x2]` from `nx` roots above the threshold to
+/// `ny` (see [`guard_changes`]); `None` where the guard or the eigenvalues do not
+/// confirm it.
+fn guard_change(
+    run: &mut Run<'_>,
+    piece: &Piece,
+    guard: &Guard,
+    (x1, x2): (f64, f64),
+    (nx, ny): (usize, usize),
+) -> Result<Option<Change>> {
+    let kind = match nx.abs_diff(ny) {
+        1 => 0,
+        2 => 1,
+        _ => return Ok(None),
+    };
+    let (va, vb) = (piece.speed(x1), piece.speed(x2));
+    let sigma = match run.opts.tolerance {
+        Tolerance::Absolute(t) => t,
+        Tolerance::Relative(_) => {
+            let m = run.matrix(0.5 * (va + vb))?;
+            let scale = run.work.load(&m, "state matrix")?;
+            run.opts.tolerance.threshold(scale)
+        }
+    };
+    let line = sigma / piece.scale;
+    if !(line >= piece.strip.0 && line <= piece.strip.1) {
+        return Ok(None);
+    }
+    let Some((lo, hi)) = guard.crossing(piece, (x1, x2), kind, line, run.opts.rel_tol) else {
+        return Ok(None);
+    };
+    let (lo, hi) = (piece.speed(lo), piece.speed(hi));
+    // The root: the k-th largest at the unstable end, as `Run::refine` takes it.
+    let verdict = (nx == 0) != (ny == 0);
+    let k = if verdict { 1 } else { nx.max(ny) };
+    let end = if ny > nx { hi } else { lo };
+    let at = run.count(end)?;
+    if at.above != nx.max(ny) {
+        return Ok(None);
+    }
+    let eigenvalue = at.root(k);
+    Ok(Some(Change {
+        crossing: Crossing {
+            speed: 0.5 * (lo + hi),
+            bracket: (lo, hi),
+            direction: if ny > nx {
+                Direction::BecomesUnstable
+            } else {
+                Direction::BecomesStable
+            },
+            frequency_hz: eigenvalue.im.abs() / (2.0 * PI),
+            eigenvalue,
+        },
+        unstable_roots: (nx, ny),
+        certified_bracket: Some((va, vb)),
+    }))
 }
 
 /// The guard's parts of a piece, `None` when the guard is not tried there (a marginal
@@ -651,7 +776,7 @@ fn guard_parts(piece: &Piece, bracket_rel: f64) -> (Option<Vec<Part>>, bool) {
     }
     match Guard::of(piece) {
         // No root at all: nothing crosses.
-        Made::NoRoots => (Some(vec![Part::Certified(-1.0, 1.0)]), true),
+        Made::NoRoots => (Some(vec![Part::Certified(-1.0, 1.0, None)]), true),
         Made::TooHigh => (None, false),
         Made::Ready(g) => (Some(g.cover(piece, bracket_rel)), true),
     }
@@ -810,8 +935,35 @@ fn assemble(
         .map_or(f64::NAN, |_| first.roots[0].re);
     let mut at = (lo, first);
     for (i, seg) in segments.iter().enumerate() {
-        let end = if i + 1 == segments.len() { hi } else { seg.hi };
+        let last = i + 1 == segments.len();
+        let end = if last { hi } else { seg.hi };
+        // What the guard certified: a count over the segment, or a change across it
+        // from the count at its start; then no eigenvalue at its end (but at `hi`).
+        let known = match (seg.count, &seg.change) {
+            (Some(c), None) if c == at.1.above => Some((c, None)),
+            (_, Some(ch)) if ch.unstable_roots.0 == at.1.above => {
+                Some((ch.unstable_roots.1, Some(*ch)))
+            }
+            _ => None,
+        };
+        if let Some((c, change)) = known
+            && !last
+        {
+            changes.extend(change);
+            at = (end, Count::bare(c));
+            continue;
+        }
         let cy = run.count(end)?;
+        if let Some((c, change)) = known
+            && cy.above == c
+        {
+            changes.extend(change);
+            at = (end, cy);
+            continue;
+        }
+        if at.1.roots.is_empty() {
+            at.1 = run.count(at.0)?;
+        }
         match seg.kind {
             Kind::Certified if cy.above == at.1.above => {}
             Kind::Certified | Kind::Uncertified => {
