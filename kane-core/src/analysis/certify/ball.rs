@@ -112,6 +112,33 @@ impl Mul for Ball {
     }
 }
 
+/// `Σ x_i y_i` over the pairs, as one ball: the centres' products summed in floating
+/// point, with one bound for the sum's rounding (`k ε Σ |x_i y_i|` for `k` terms, and
+/// the smallest normal number per term where a product falls below the normal range)
+/// and the radii's contribution `Σ |x_i| ρ(y_i) + ρ(x_i) |y_i| + ρ(x_i) ρ(y_i)`, each
+/// computed sum inflated for its own rounding. About half the work of the same sum
+/// by [`Ball`]'s operations, with a radius about the same.
+pub(super) fn dot(pairs: impl Iterator<Item = (Ball, Ball)>) -> Ball {
+    let (mut c, mut size, mut rad) = (0.0f64, 0.0f64, 0.0f64);
+    let mut k = 0usize;
+    let mut small = false;
+    for (x, y) in pairs {
+        let p = x.c * y.c;
+        c += p;
+        size += p.abs();
+        rad += x.c.abs() * y.r + x.r * (y.c.abs() + y.r);
+        small |= p.abs() < f64::MIN_POSITIVE && x.c != 0.0 && y.c != 0.0;
+        k += 1;
+    }
+    let kf = k as f64;
+    let up = 1.0 + 2.0 * (kf + 3.0) * EPS;
+    let tiny = if small { kf * f64::MIN_POSITIVE } else { 0.0 };
+    Ball {
+        c,
+        r: (rad + kf * EPS * size) * up + EPS * c.abs() + tiny,
+    }
+}
+
 /// The determinant of the `k × k` matrix `a` (row-major, overwritten): up to `k = 3`
 /// by its expansion (no division, no pivot that can hold zero), else by Gaussian
 /// elimination with partial pivoting on the centres; `None` when a pivot holds zero.
@@ -174,6 +201,37 @@ mod tests {
         assert!(x.div(Ball::new(0.0, 1e-3)).is_none());
         assert_eq!(Ball::new(-1.0, 0.5).sign(), -1);
         assert_eq!(Ball::new(1.0, 1.5).sign(), 0);
+    }
+
+    #[test]
+    fn a_dot_product_encloses_its_exact_value() {
+        // 1e16 + 1 - 1e16 rounds to 0 in double precision; the exact value 1 is inside.
+        let ones = [Ball::exact(1.0); 3];
+        let x = [Ball::exact(1e16), Ball::exact(1.0), Ball::exact(-1e16)];
+        let d = dot(x.iter().copied().zip(ones));
+        assert!((d.c - 1.0).abs() <= d.r && d.r < 100.0, "{d:?}");
+        // Against the same sum by the ball operations: the same centre within both
+        // radii, a radius about theirs, for inexact data.
+        let a = [1.0 / 3.0, -2.0 / 7.0, 5.0 / 11.0, 1e-3 / 13.0];
+        let b = [3.0 / 17.0, 19.0 / 23.0, -1.0 / 29.0, 7.0];
+        let (xa, xb): (Vec<Ball>, Vec<Ball>) = a
+            .iter()
+            .zip(b)
+            .map(|(&p, q)| (Ball::new(p, 1e-15), Ball::new(q, 3e-16)))
+            .unzip();
+        let d = dot(xa.iter().copied().zip(xb.iter().copied()));
+        let chained = xa
+            .iter()
+            .zip(&xb)
+            .fold(Ball::exact(0.0), |acc, (p, q)| acc + *p * *q);
+        assert!(
+            (d.c - chained.c).abs() <= d.r + chained.r,
+            "{d:?} {chained:?}"
+        );
+        assert!(d.r <= 1.5 * chained.r, "{d:?} {chained:?}");
+        // A product below the normal range is covered.
+        let t = dot([(Ball::exact(1e-200), Ball::exact(1e-200))].into_iter());
+        assert!(t.r >= f64::MIN_POSITIVE);
     }
 
     #[test]

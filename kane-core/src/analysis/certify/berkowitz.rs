@@ -12,7 +12,7 @@
 //! replaces the eigenvalue computations at a piece's nodes by cheaper and rigorous
 //! ones.
 
-use super::ball::Ball;
+use super::ball::{Ball, dot};
 
 /// Reused buffers.
 #[derive(Default)]
@@ -53,19 +53,16 @@ pub(super) fn charpoly(
         s.v.clear();
         s.v.extend((0..last).map(|i| s.a[at(i, last)]));
         for j in 0..last {
-            let mut dot = Ball::exact(0.0);
-            for (i, vi) in s.v.iter().enumerate() {
-                dot = dot + s.a[at(last, i)] * *vi;
-            }
-            s.t.push(-dot);
+            let r =
+                s.v.iter()
+                    .enumerate()
+                    .map(|(i, vi)| (s.a[at(last, i)], *vi));
+            s.t.push(-dot(r));
             if j + 1 < last {
                 s.w.clear();
                 for i in 0..last {
-                    let mut sum = Ball::exact(0.0);
-                    for (l, vl) in s.v.iter().enumerate() {
-                        sum = sum + s.a[at(i, l)] * *vl;
-                    }
-                    s.w.push(sum);
+                    let row = s.v.iter().enumerate().map(|(l, vl)| (s.a[at(i, l)], *vl));
+                    s.w.push(dot(row));
                 }
                 std::mem::swap(&mut s.v, &mut s.w);
             }
@@ -75,11 +72,8 @@ pub(super) fn charpoly(
         s.prev.extend_from_slice(out);
         out.clear();
         for i in 0..=k {
-            let mut sum = Ball::exact(0.0);
-            for (j, pj) in s.prev.iter().enumerate().take(i + 1) {
-                sum = sum + s.t[i - j] * *pj;
-            }
-            out.push(sum);
+            let terms = s.prev.iter().enumerate().take(i + 1);
+            out.push(dot(terms.map(|(j, pj)| (s.t[i - j], *pj))));
         }
     }
 }

@@ -600,7 +600,10 @@ impl Guard {
     /// which is the characteristic polynomial up to rounding: the same zero as the
     /// margins of either [`Route`](super::Route), to floating-point accuracy (as
     /// theirs), with no matrix evaluated. `None` when the signs at the ends do not
-    /// differ or the steps stall.
+    /// differ or the steps stall. With the bracket, the crossing root's frequency
+    /// (normalised; `0` for a real root): of a pair, `ω² = B / A` from the row
+    /// `A s² + B` of the Routh array at the bracket's middle, the auxiliary
+    /// polynomial whose roots `±iω` are the pair on the line.
     pub fn crossing(
         &self,
         piece: &Piece,
@@ -608,9 +611,28 @@ impl Guard {
         kind: usize,
         line: f64,
         rel_tol: f64,
-    ) -> Option<(f64, f64)> {
+    ) -> Option<((f64, f64), f64)> {
         let mut s = Scratch::default();
-        let mut f = |x: f64| self.on_line(piece, x, kind, line, &mut s);
+        let (lo, hi) = self.narrow_on_line(piece, (x1, x2), kind, line, rel_tol, &mut s)?;
+        if kind == 0 {
+            return Some(((lo, hi), 0.0));
+        }
+        self.on_line(piece, 0.5 * (lo + hi), kind, line, &mut s);
+        let w2 = pair_frequency(&s.coef)?;
+        Some(((lo, hi), w2.sqrt()))
+    }
+
+    /// The bracket of [`Guard::crossing`].
+    fn narrow_on_line(
+        &self,
+        piece: &Piece,
+        (x1, x2): (f64, f64),
+        kind: usize,
+        line: f64,
+        rel_tol: f64,
+        s: &mut Scratch,
+    ) -> Option<(f64, f64)> {
+        let mut f = |x: f64| self.on_line(piece, x, kind, line, s);
         let half = 0.5 * (piece.b - piece.a);
         let (mut lo, mut hi) = (x1, x2);
         let (mut flo, mut fhi) = (f(lo), f(hi));
@@ -938,6 +960,37 @@ impl Guard {
     }
 }
 
+/// `ω²` of the pair `±iω` where the polynomial with coefficients `a` (descending
+/// centres, degree `m >= 2`) has its Hurwitz determinant `Δ_(m-1)` at zero: `B / A`
+/// from the Routh array's row `A s² + B` (for a quartic, `a3 / a1`); `None` when a
+/// pivot above that row is zero or the ratio is not positive and finite.
+fn pair_frequency(a: &[Ball]) -> Option<f64> {
+    let m = a.len().checked_sub(1)?;
+    if m < 2 {
+        return None;
+    }
+    let mut r0: Vec<f64> = a.iter().step_by(2).map(|b| b.c).collect();
+    let mut r1: Vec<f64> = a.iter().skip(1).step_by(2).map(|b| b.c).collect();
+    let row = if m == 2 {
+        r0
+    } else {
+        for _ in 0..m - 3 {
+            let lead = *r1.first()?;
+            if lead == 0.0 {
+                return None;
+            }
+            let f = r0[0] / lead;
+            let next: Vec<f64> = (0..r0.len().saturating_sub(1))
+                .map(|j| r0[j + 1] - f * r1.get(j + 1).copied().unwrap_or(0.0))
+                .collect();
+            r0 = std::mem::replace(&mut r1, next);
+        }
+        r1
+    };
+    let w2 = row.get(1).copied().unwrap_or(0.0) / row.first().copied()?;
+    (w2.is_finite() && w2 > 0.0).then_some(w2)
+}
+
 /// Touching brackets merged; a merged bracket wider than `bracket_rel` becomes
 /// undecided.
 fn merge_brackets(piece: &Piece, parts: Vec<Part>, bracket_rel: f64) -> Vec<Part> {
@@ -1104,6 +1157,33 @@ mod tests {
                 assert!(q.r <= p.r, "{x}: {p:?} {q:?}");
             }
         }
+    }
+
+    #[test]
+    fn a_pair_on_the_axis_has_the_routh_auxiliary_frequency() {
+        // (s² + ω²) times a stable factor, degrees 2 to 5: ω² from the row A s² + B.
+        let w = 1.7f64;
+        for other in [
+            vec![],
+            vec![Complex::new(-0.5, 0.0)],
+            vec![Complex::new(-1.0, 2.0), Complex::new(-1.0, -2.0)],
+            vec![
+                Complex::new(-0.3, 0.0),
+                Complex::new(-2.0, 1.0),
+                Complex::new(-2.0, -1.0),
+            ],
+        ] {
+            let mut roots = vec![Complex::new(0.0, w), Complex::new(0.0, -w)];
+            roots.extend(other);
+            let mut c = Vec::new();
+            expand(&roots, &mut c);
+            let w2 = pair_frequency(&balls(&c)).expect("frequency");
+            assert!((w2 - w * w).abs() < 1e-12, "{} roots: {w2}", roots.len());
+        }
+        // Real roots 1 and -2: the ratio is negative, no pair.
+        let mut c = Vec::new();
+        expand(&[Complex::new(1.0, 0.0), Complex::new(-2.0, 0.0)], &mut c);
+        assert!(pair_frequency(&balls(&c)).is_none());
     }
 
     #[test]

@@ -672,10 +672,10 @@ fn light_piece(
 /// The segments of a piece the guard on balls decided: each certified part with its
 /// count; each bracket between two certified parts of different counts with its
 /// change, narrowed on the guard at the verdict's threshold line of a speed inside
-/// it ([`Guard::crossing`]: `g0` for a change by one root, `g1` by a pair) and its
-/// root from the eigenvalues at the bracket's unstable end, where they confirm the
-/// count there. A bracket where any of that fails keeps no change, and
-/// [`assemble`] narrows it on the matrices as before.
+/// it ([`Guard::crossing`]: `g0` for a change by one root, `g1` by a pair), with the
+/// crossing root `σ + iω` on that line (`ω` from the guard's Routh array). A bracket
+/// where any of that fails keeps no change, and [`assemble`] narrows it on the
+/// matrices as before.
 fn guard_changes(
     run: &mut Run<'_>,
     piece: &Piece,
@@ -710,8 +710,7 @@ fn guard_changes(
 }
 
 /// The change of a guard's bracket `[x1, x2]` from `nx` roots above the threshold to
-/// `ny` (see [`guard_changes`]); `None` where the guard or the eigenvalues do not
-/// confirm it.
+/// `ny` (see [`guard_changes`]); `None` where the guard does not narrow it.
 fn guard_change(
     run: &mut Run<'_>,
     piece: &Piece,
@@ -737,19 +736,13 @@ fn guard_change(
     if !(line >= piece.strip.0 && line <= piece.strip.1) {
         return Ok(None);
     }
-    let Some((lo, hi)) = guard.crossing(piece, (x1, x2), kind, line, run.opts.rel_tol) else {
+    let Some(((lo, hi), omega)) = guard.crossing(piece, (x1, x2), kind, line, run.opts.rel_tol)
+    else {
         return Ok(None);
     };
     let (lo, hi) = (piece.speed(lo), piece.speed(hi));
-    // The root: the k-th largest at the unstable end, as `Run::refine` takes it.
-    let verdict = (nx == 0) != (ny == 0);
-    let k = if verdict { 1 } else { nx.max(ny) };
-    let end = if ny > nx { hi } else { lo };
-    let at = run.count(end)?;
-    if at.above != nx.max(ny) {
-        return Ok(None);
-    }
-    let eigenvalue = at.root(k);
+    // The crossing root: on the line, at the guard's frequency.
+    let eigenvalue = Complex::new(sigma, omega * piece.scale);
     Ok(Some(Change {
         crossing: Crossing {
             speed: 0.5 * (lo + hi),
