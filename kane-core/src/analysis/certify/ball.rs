@@ -146,12 +146,13 @@ pub(super) fn determinant(a: &mut [Ball], k: usize) -> Option<Ball> {
     match k {
         0 => return Some(Ball::exact(1.0)),
         1 => return Some(a[0]),
-        2 => return Some(a[0] * a[3] - a[1] * a[2]),
+        2 => return Some(dot([(a[0], a[3]), (-a[1], a[2])].into_iter())),
         3 => {
-            return Some(
-                a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6])
-                    + a[2] * (a[3] * a[7] - a[4] * a[6]),
-            );
+            let minor = |p: usize, q: usize, r: usize, t: usize| {
+                dot([(a[p], a[q]), (-a[r], a[t])].into_iter())
+            };
+            let (m0, m1, m2) = (minor(4, 8, 5, 7), minor(3, 8, 5, 6), minor(3, 7, 4, 6));
+            return Some(dot([(a[0], m0), (-a[1], m1), (a[2], m2)].into_iter()));
         }
         _ => {}
     }

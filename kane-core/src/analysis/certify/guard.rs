@@ -874,14 +874,21 @@ impl Guard {
             out.push(Part::Undecided(-1.0, 1.0));
             return out;
         };
+        // A guard without zero on an interval has none on its parts: its form is
+        // dropped (`None`) there.
+        let root: Vec<Option<Form>> = root.into_iter().map(Some).collect();
         let mut stack = vec![(-1.0, 1.0, 0usize, root)];
         while let Some((x1, x2, depth, forms)) = stack.pop() {
             // The Bernstein form is in t (x = xc + h t): its first coefficient is at x1.
-            let verdicts: [Verdict; 4] = std::array::from_fn(|g| self.decide(&forms[g]));
+            let verdicts: [Verdict; 4] = std::array::from_fn(|g| {
+                forms[g]
+                    .as_ref()
+                    .map_or(Verdict::NoZero, |f| self.decide(f))
+            });
             let speed_width = piece.speed(x2) - piece.speed(x1);
             let finest = speed_width <= FINEST * piece.speed(x2) || depth >= MAX_DEPTH;
             if verdicts.contains(&Verdict::Unknown) {
-                if finest || forms.iter().any(Form::noisy) {
+                if finest || forms.iter().flatten().any(Form::noisy) {
                     out.push(Part::Undecided(x1, x2));
                 } else {
                     // Split at the geometric middle of the speeds: the guards behave
@@ -894,8 +901,17 @@ impl Guard {
                         0.5
                     };
                     let xm = x1 + u * (x2 - x1);
-                    let (left, right): (Vec<Form>, Vec<Form>) =
-                        forms.iter().map(|f| f.split(u)).unzip();
+                    let (left, right): (Vec<Option<Form>>, Vec<Option<Form>>) = forms
+                        .iter()
+                        .zip(&verdicts)
+                        .map(|(f, v)| match f {
+                            Some(f) if *v != Verdict::NoZero => {
+                                let (l, r) = f.split(u);
+                                (Some(l), Some(r))
+                            }
+                            _ => (None, None),
+                        })
+                        .unzip();
                     stack.push((xm, x2, depth + 1, right));
                     stack.push((x1, xm, depth + 1, left));
                 }
@@ -905,6 +921,14 @@ impl Guard {
             let mut brackets: Vec<(f64, f64)> = Vec::new();
             for (g, v) in verdicts.iter().enumerate() {
                 if let Verdict::OneZero(s1) = *v {
+                    // The guards at the strip's two edges have their zeros close
+                    // together: a bracket of the other edge's whose ends have this
+                    // guard's signs holds its single zero too.
+                    let at = |x: f64| self.approx(&sampled, x, g).sign();
+                    if let Some(&b) = brackets.iter().find(|b| at(b.0) == s1 && at(b.1) == -s1) {
+                        brackets.push(b);
+                        continue;
+                    }
                     brackets.push(self.narrow(
                         piece,
                         &sampled,
@@ -926,16 +950,41 @@ impl Guard {
             let mut at = x1;
             for (b1, b2) in merged {
                 if b1 > at {
-                    self.certify(piece, (at, b1), bracket_rel, &mut s, &mut out);
+                    out.push(Part::Certified(at, b1, None));
                 }
                 out.push(Part::Bracket(b1.max(at), b2));
                 at = b2;
             }
             if at < x2 {
-                self.certify(piece, (at, x2), bracket_rel, &mut s, &mut out);
+                out.push(Part::Certified(at, x2, None));
             }
         }
-        merge_brackets(piece, out, bracket_rel)
+        // The parts where no guard vanishes (`Certified` without a count so far):
+        // touching ones merged, as no root enters or leaves the strip across their
+        // union, and each union certified at once.
+        let mut done: Vec<Part> = Vec::with_capacity(out.len());
+        let mut run: Option<(f64, f64)> = None;
+        for p in out {
+            match (p, run) {
+                (Part::Certified(a, b, None), Some((r1, r2))) if a == r2 => run = Some((r1, b)),
+                (Part::Certified(a, b, None), _) => {
+                    if let Some(r) = run {
+                        self.certify(piece, r, bracket_rel, &mut s, &mut done);
+                    }
+                    run = Some((a, b));
+                }
+                (p, _) => {
+                    if let Some(r) = run.take() {
+                        self.certify(piece, r, bracket_rel, &mut s, &mut done);
+                    }
+                    done.push(p);
+                }
+            }
+        }
+        if let Some(r) = run {
+            self.certify(piece, r, bracket_rel, &mut s, &mut done);
+        }
+        merge_brackets(piece, done, bracket_rel)
     }
 
     /// A part where no guard vanishes: certified when the strip is empty at its middle.
