@@ -92,19 +92,23 @@ fn a_window_narrower_than_the_sample_spacing_is_found() {
     assert!(close(s.critical_speed().unwrap().speed, 4.2, 1e-8));
 }
 
+/// Two oscillators, of 1 and 3 rad/s, whose dampings `2 - v` and `second - v` vanish
+/// at 2 and at `second`.
+fn two_oscillators(v: f64, second: f64) -> R {
+    let mut m = DMatrix::zeros(4, 4);
+    m[(0, 1)] = 1.0;
+    m[(1, 0)] = -1.0;
+    m[(1, 1)] = v - 2.0;
+    m[(2, 3)] = 1.0;
+    m[(3, 2)] = -9.0;
+    m[(3, 3)] = v - second;
+    Ok(m)
+}
+
 #[test]
 fn two_modes_crossing_close_together_are_told_apart() {
     // Two oscillators whose damping vanishes at 2 and at 2.01: 0 -> 2 -> 4 roots.
-    let a = |v: f64| {
-        let mut m = DMatrix::zeros(4, 4);
-        m[(0, 1)] = 1.0;
-        m[(1, 0)] = -1.0;
-        m[(1, 1)] = v - 2.0;
-        m[(2, 3)] = 1.0;
-        m[(3, 2)] = -9.0;
-        m[(3, 3)] = v - 2.01;
-        Ok(m)
-    };
+    let a = |v: f64| two_oscillators(v, 2.01);
     let s = stability(&a, Some((0, 2)), 1.0, 3.0, &StabilityOptions::default()).unwrap();
     let roots: Vec<(usize, usize)> = s.changes.iter().map(|c| c.unstable_roots).collect();
     assert_eq!(roots, [(0, 2), (2, 4)]);
@@ -464,16 +468,7 @@ fn crossings_narrowed_on_the_guard_agree_with_the_eigenvalue_search_in_their_bra
     let cubic = oscillator(|v| (v - 1.5) * (v - 2.0) * (v - 7.0) / 10.0, |_| 4.0);
     let real = oscillator(|_| 1.0, |v| (v - 3.0) * (v - 5.0));
     let quartic = |v: f64| -> R { Ok(companion([1.0, 3.0, v, 1.0])) };
-    let two = |v: f64| -> R {
-        let mut m = DMatrix::zeros(4, 4);
-        m[(0, 1)] = 1.0;
-        m[(1, 0)] = -1.0;
-        m[(1, 1)] = v - 2.0;
-        m[(2, 3)] = 1.0;
-        m[(3, 2)] = -9.0;
-        m[(3, 3)] = v - 2.5;
-        Ok(m)
-    };
+    let two = |v: f64| two_oscillators(v, 2.5);
     // The last (0 -> 2 -> 4 roots) is left in part to the root inclusion: only its
     // changes are checked.
     type Case<'a> = (&'a dyn Fn(f64) -> R, (i32, i32), f64, f64, Option<usize>);

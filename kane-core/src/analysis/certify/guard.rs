@@ -613,7 +613,7 @@ impl Guard {
         rel_tol: f64,
     ) -> Option<((f64, f64), f64)> {
         let mut s = Scratch::default();
-        let (lo, hi) = self.narrow_on_line(piece, (x1, x2), kind, line, rel_tol, &mut s)?;
+        let (lo, hi) = self.narrow_on_line(piece, (x1, x2), (kind, line), rel_tol, &mut s)?;
         if kind == 0 {
             return Some(((lo, hi), 0.0));
         }
@@ -622,13 +622,12 @@ impl Guard {
         Some(((lo, hi), w2.sqrt()))
     }
 
-    /// The bracket of [`Guard::crossing`].
+    /// The bracket of [`Guard::crossing`] (guard `kind` on the line `line`).
     fn narrow_on_line(
         &self,
         piece: &Piece,
         (x1, x2): (f64, f64),
-        kind: usize,
-        line: f64,
+        (kind, line): (usize, f64),
         rel_tol: f64,
         s: &mut Scratch,
     ) -> Option<(f64, f64)> {

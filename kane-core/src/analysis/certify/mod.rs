@@ -56,9 +56,15 @@
 //! Either way a part ends *certified* (the number of roots above the threshold is
 //! constant there) or as a *bracket* narrower than [`StabilityOptions::bracket_rel`].
 //!
-//! The roots above the threshold are then counted by the eigenvalues at every bracket's
-//! ends, and each change of the count is narrowed by the ITP root finder on the
-//! continuous margin of the chosen [`Route`], to [`StabilityOptions::rel_tol`].
+//! Where the guard on the node balls decides a whole piece, its certified parts carry
+//! their Routh counts and each bracket between two different counts is narrowed on the
+//! guard itself, on the threshold line of the bracket's middle speed, to
+//! [`StabilityOptions::rel_tol`] (the same zero as either route's margin, to the same
+//! accuracy), with the crossing root `σ + iω` from the guard's Routh array: no
+//! eigenvalues but at the range's ends. Elsewhere the roots above the threshold are
+//! counted by the eigenvalues at every bracket's ends, and each change of the count is
+//! narrowed by the ITP root finder on the continuous margin of the chosen [`Route`], to
+//! [`StabilityOptions::rel_tol`].
 //!
 //! # What is certified, and what is not
 //!
@@ -112,7 +118,9 @@ use exclude::{Kind, Segment, exclude, push, push_segment};
 use guard::{Guard, Made, Part};
 use piece::Piece;
 
-/// Which margin narrows a change of the verdict (stable to unstable or back).
+/// Which margin narrows a change of the verdict (stable to unstable or back), where the
+/// guard has not narrowed it already (see the module docs: on a piece the guard on
+/// balls decides, both routes give its crossing).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Route {
     /// The largest real part of the eigenvalues, as [`critical_speed`](super::critical_speed).
@@ -449,17 +457,23 @@ impl Run<'_> {
             _ if end == y => cy.root(k),
             _ => self.count(end)?.root(k),
         };
-        Ok(Crossing {
-            speed: bracket.mid(),
-            bracket: (bracket.lo, bracket.hi),
-            direction: if ny > nx {
-                Direction::BecomesUnstable
-            } else {
-                Direction::BecomesStable
-            },
-            frequency_hz: eigenvalue.im.abs() / (2.0 * PI),
-            eigenvalue,
-        })
+        Ok(crossing((bracket.lo, bracket.hi), (nx, ny), eigenvalue))
+    }
+}
+
+/// The crossing narrowed to `(lo, hi)`, from `nx` roots above the threshold to `ny`,
+/// by the root `eigenvalue`.
+fn crossing((lo, hi): (f64, f64), (nx, ny): (usize, usize), eigenvalue: Complex<f64>) -> Crossing {
+    Crossing {
+        speed: lo + (hi - lo) / 2.0,
+        bracket: (lo, hi),
+        direction: if ny > nx {
+            Direction::BecomesUnstable
+        } else {
+            Direction::BecomesStable
+        },
+        frequency_hz: eigenvalue.im.abs() / (2.0 * PI),
+        eigenvalue,
     }
 }
 
@@ -744,17 +758,7 @@ fn guard_change(
     // The crossing root: on the line, at the guard's frequency.
     let eigenvalue = Complex::new(sigma, omega * piece.scale);
     Ok(Some(Change {
-        crossing: Crossing {
-            speed: 0.5 * (lo + hi),
-            bracket: (lo, hi),
-            direction: if ny > nx {
-                Direction::BecomesUnstable
-            } else {
-                Direction::BecomesStable
-            },
-            frequency_hz: eigenvalue.im.abs() / (2.0 * PI),
-            eigenvalue,
-        },
+        crossing: crossing((lo, hi), (nx, ny), eigenvalue),
         unstable_roots: (nx, ny),
         certified_bracket: Some((va, vb)),
     }))
