@@ -98,11 +98,53 @@ enum Verdict {
     Unknown,
 }
 
+/// Up to `MAX_DEGREE + 1` coefficients, held inline (a form is split and copied
+/// often; no allocation).
+#[derive(Clone, Copy)]
+struct Coefs {
+    a: [f64; MAX_DEGREE + 1],
+    len: usize,
+}
+
+impl Coefs {
+    /// The coefficients `x` (at most `MAX_DEGREE + 1` of them: more are dropped).
+    fn of(x: &[f64]) -> Coefs {
+        let mut c = Coefs {
+            a: [0.0; MAX_DEGREE + 1],
+            len: 0,
+        };
+        for &v in x.iter().take(MAX_DEGREE + 1) {
+            c.a[c.len] = v;
+            c.len += 1;
+        }
+        c
+    }
+}
+
+impl std::ops::Deref for Coefs {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.a[..self.len]
+    }
+}
+
+impl std::ops::DerefMut for Coefs {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        &mut self.a[..self.len]
+    }
+}
+
+impl std::fmt::Debug for Coefs {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
+    }
+}
+
 /// A guard on an interval `x = xc + h t`, `t` in `[-1, 1]`: the Bernstein
 /// coefficients (in `u = (t + 1) / 2`) of a polynomial `p` with `|g - p| <= e` there.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 struct Form {
-    beta: Vec<f64>,
+    beta: Coefs,
     e: f64,
 }
 
@@ -116,11 +158,11 @@ impl Form {
         let n1 = self.beta.len();
         // In place: after level `L`, `right[n1 - 1 - L]` is final (the right half's
         // coefficient), and `right[0]` the left half's `L`-th.
-        let mut right = self.beta.clone();
-        let mut left = Vec::with_capacity(n1);
+        let mut right = self.beta;
+        let mut left = self.beta;
         let big = self.largest();
         for level in 0..n1 {
-            left.push(right[0]);
+            left[level] = right[0];
             for j in 0..n1 - 1 - level {
                 right[j] += u * (right[j + 1] - right[j]);
             }
@@ -129,7 +171,7 @@ impl Form {
         // range; a coefficient that overflowed leaves the form undecidable.
         let e = (self.e + 6.0 * n1 as f64 * f64::EPSILON * big + TINY * (n1 * n1) as f64)
             * (1.0 + 4.0 * f64::EPSILON);
-        let finite = |b: &Vec<f64>| b.iter().all(|x| x.is_finite());
+        let finite = |b: &Coefs| b.iter().all(|x| x.is_finite());
         let e = if finite(&left) && finite(&right) {
             e
         } else {
@@ -681,18 +723,20 @@ impl Guard {
         if !vals.iter().all(|b| b.c.is_finite() && b.r.is_finite()) {
             return None;
         }
-        let beta: Vec<f64> = (0..n1)
-            .map(|i| {
-                let row = &self.tables.inverse[i * n1..(i + 1) * n1];
-                row.iter().zip(vals).map(|(m, v)| m * v.c).sum()
-            })
-            .collect();
+        if n1 > MAX_DEGREE + 1 || vals.len() != n1 {
+            return None;
+        }
+        let mut beta = Coefs::of(&[0.0; MAX_DEGREE + 1][..n1]);
+        for (i, b) in beta.iter_mut().enumerate() {
+            let row = &self.tables.inverse[i * n1..(i + 1) * n1];
+            *b = row.iter().zip(vals).map(|(m, v)| m * v.c).sum();
+        }
         let gamma = 2.0 * (n1 + 2) as f64 * f64::EPSILON;
         let mut worst: f64 = 0.0;
         for (i, v) in vals.iter().enumerate() {
             let row = &self.tables.colloc[i * n1..(i + 1) * n1];
             let (mut p, mut size) = (0.0, 0.0);
-            for (c, b) in row.iter().zip(&beta) {
+            for (c, b) in row.iter().zip(beta.iter()) {
                 p += c * b;
                 size += (c * b).abs();
             }
@@ -855,7 +899,7 @@ impl Guard {
             return out;
         }
         let mut sampled = Sampled {
-            vals: Default::default(),
+            vals: std::array::from_fn(|_| Vec::with_capacity(self.n + 1)),
         };
         for &t in &self.tables.points {
             let g = self.values(piece, t, &mut s);
@@ -864,18 +908,16 @@ impl Guard {
             }
         }
         // The forms on the whole piece from the samples; on a part, by subdivision.
-        let Some(root) = sampled
-            .vals
-            .iter()
-            .map(|v| self.form(v))
-            .collect::<Option<Vec<Form>>>()
-        else {
-            out.push(Part::Undecided(-1.0, 1.0));
-            return out;
-        };
         // A guard without zero on an interval has none on its parts: its form is
         // dropped (`None`) there.
-        let root: Vec<Option<Form>> = root.into_iter().map(Some).collect();
+        let mut root: [Option<Form>; 4] = [None; 4];
+        for (r, v) in root.iter_mut().zip(&sampled.vals) {
+            let Some(f) = self.form(v) else {
+                out.push(Part::Undecided(-1.0, 1.0));
+                return out;
+            };
+            *r = Some(f);
+        }
         let mut stack = vec![(-1.0, 1.0, 0usize, root)];
         while let Some((x1, x2, depth, forms)) = stack.pop() {
             // The Bernstein form is in t (x = xc + h t): its first coefficient is at x1.
@@ -900,17 +942,15 @@ impl Guard {
                         0.5
                     };
                     let xm = x1 + u * (x2 - x1);
-                    let (left, right): (Vec<Option<Form>>, Vec<Option<Form>>) = forms
-                        .iter()
-                        .zip(&verdicts)
-                        .map(|(f, v)| match f {
-                            Some(f) if *v != Verdict::NoZero => {
-                                let (l, r) = f.split(u);
-                                (Some(l), Some(r))
-                            }
-                            _ => (None, None),
-                        })
-                        .unzip();
+                    let (mut left, mut right) = ([None; 4], [None; 4]);
+                    for g in 0..4 {
+                        if let Some(f) = &forms[g]
+                            && verdicts[g] != Verdict::NoZero
+                        {
+                            let (l, r) = f.split(u);
+                            (left[g], right[g]) = (Some(l), Some(r));
+                        }
+                    }
                     stack.push((xm, x2, depth + 1, right));
                     stack.push((x1, xm, depth + 1, left));
                 }
@@ -1339,12 +1379,12 @@ mod tests {
         // A coefficient that is not finite, or one that overflows when subdivided,
         // decides nothing (min and max would skip a NaN).
         let nan = Form {
-            beta: vec![1.0, f64::NAN, 1.0, 1.0, 1.0, 1.0, 1.0],
+            beta: Coefs::of(&[1.0, f64::NAN, 1.0, 1.0, 1.0, 1.0, 1.0]),
             e: 0.0,
         };
         assert_eq!(guard.decide(&nan), Verdict::Unknown);
         let huge = Form {
-            beta: vec![1.7e308, -1.7e308, 1.7e308, 1.0, 1.0, 1.0, 1.0],
+            beta: Coefs::of(&[1.7e308, -1.7e308, 1.7e308, 1.0, 1.0, 1.0, 1.0]),
             e: 0.0,
         };
         let (l, r) = huge.split(0.5);
