@@ -961,10 +961,18 @@ impl Guard {
             for (g, v) in verdicts.iter().enumerate() {
                 if let Verdict::OneZero(s1) = *v {
                     // The guards at the strip's two edges have their zeros close
-                    // together: a bracket of the other edge's whose ends have this
-                    // guard's signs holds its single zero too.
+                    // together: a bracket of the other edge's, or that bracket
+                    // widened by 0.3 of the bracket width on each side, whose ends
+                    // have this guard's signs holds its single zero too.
                     let at = |x: f64| self.approx(&sampled, x, g).sign();
-                    if let Some(&b) = brackets.iter().find(|b| at(b.0) == s1 && at(b.1) == -s1) {
+                    let half = 0.5 * (piece.b - piece.a);
+                    let near = brackets.iter().find_map(|&(b1, b2)| {
+                        let w = 0.3 * bracket_rel * piece.speed(b1) / half;
+                        [(b1, b2), ((b1 - w).max(x1), (b2 + w).min(x2))]
+                            .into_iter()
+                            .find(|&(c1, c2)| at(c1) == s1 && at(c2) == -s1)
+                    });
+                    if let Some(b) = near {
                         brackets.push(b);
                         continue;
                     }
