@@ -107,16 +107,20 @@ struct Coefs {
 }
 
 impl Coefs {
-    /// The coefficients `x` (at most `MAX_DEGREE + 1` of them: more are dropped).
-    fn of(x: &[f64]) -> Coefs {
-        let mut c = Coefs {
+    /// `len` zeros (at most `MAX_DEGREE + 1`).
+    fn zeros(len: usize) -> Coefs {
+        Coefs {
             a: [0.0; MAX_DEGREE + 1],
-            len: 0,
-        };
-        for &v in x.iter().take(MAX_DEGREE + 1) {
-            c.a[c.len] = v;
-            c.len += 1;
+            len: len.min(MAX_DEGREE + 1),
         }
+    }
+
+    /// The coefficients `x` (at most `MAX_DEGREE + 1` of them: more are dropped).
+    #[cfg(test)]
+    fn of(x: &[f64]) -> Coefs {
+        let mut c = Coefs::zeros(x.len());
+        let len = c.len;
+        c.copy_from_slice(&x[..len]);
         c
     }
 }
@@ -531,19 +535,14 @@ impl Guard {
     /// Routh array; `None` when a first-column entry holds zero.
     fn routh_count(a: &[Ball], rows: &mut [Vec<Ball>; 2]) -> Option<usize> {
         let m = a.len() - 1;
-        let [r0, r1] = rows;
-        r0.clear();
-        r1.clear();
-        r0.extend(a.iter().step_by(2).copied());
-        r1.extend(a.iter().skip(1).step_by(2).copied());
+        routh_rows(a, rows);
         let mut changes = 0;
-        let mut prev = r0[0].sign();
+        let mut prev = rows[0][0].sign();
         if prev == 0 {
             return None;
         }
         for _ in 0..m {
-            let lead = r1.first().copied()?;
-            let sign = lead.sign();
+            let sign = rows[1].first()?.sign();
             if sign == 0 {
                 return None;
             }
@@ -551,16 +550,7 @@ impl Guard {
                 changes += 1;
             }
             prev = sign;
-            // Next row: r0[j + 1] - (r0[0] / r1[0]) r1[j + 1].
-            // In place in r0 (each entry read before it is written), then swapped.
-            let f = r0[0].div(lead)?;
-            let len = r0.len().saturating_sub(1);
-            for j in 0..len {
-                let b = r1.get(j + 1).copied().unwrap_or(Ball::exact(0.0));
-                r0[j] = r0[j + 1] - f * b;
-            }
-            r0.truncate(len);
-            std::mem::swap(r0, r1);
+            routh_step(rows)?;
         }
         Some(changes)
     }
@@ -660,7 +650,7 @@ impl Guard {
             return Some(((lo, hi), 0.0));
         }
         self.on_line(piece, 0.5 * (lo + hi), kind, line, &mut s);
-        let w2 = pair_frequency(&s.coef)?;
+        let w2 = pair_frequency(&s.coef, &mut s.rows)?;
         Some(((lo, hi), w2.sqrt()))
     }
 
@@ -726,7 +716,7 @@ impl Guard {
         if n1 > MAX_DEGREE + 1 || vals.len() != n1 {
             return None;
         }
-        let mut beta = Coefs::of(&[0.0; MAX_DEGREE + 1][..n1]);
+        let mut beta = Coefs::zeros(n1);
         for (i, b) in beta.iter_mut().enumerate() {
             let row = &self.tables.inverse[i * n1..(i + 1) * n1];
             *b = row.iter().zip(vals).map(|(m, v)| m * v.c).sum();
@@ -1059,32 +1049,58 @@ impl Guard {
 /// `ω²` of the pair `±iω` where the polynomial with coefficients `a` (descending
 /// centres, degree `m >= 2`) has its Hurwitz determinant `Δ_(m-1)` at zero: `B / A`
 /// from the Routh array's row `A s² + B` (for a quartic, `a3 / a1`); `None` when a
-/// pivot above that row is zero or the ratio is not positive and finite.
-fn pair_frequency(a: &[Ball]) -> Option<f64> {
+/// pivot above that row is zero or the ratio is not positive and finite. Computed on
+/// the centres (radii dropped: floating point, as the narrowing), in `rows`.
+fn pair_frequency(a: &[Ball], rows: &mut [Vec<Ball>; 2]) -> Option<f64> {
     let m = a.len().checked_sub(1)?;
     if m < 2 {
         return None;
     }
-    let mut r0: Vec<f64> = a.iter().step_by(2).map(|b| b.c).collect();
-    let mut r1: Vec<f64> = a.iter().skip(1).step_by(2).map(|b| b.c).collect();
+    let centres = |rows: &mut [Vec<Ball>; 2]| {
+        for r in rows.iter_mut().flatten() {
+            r.r = 0.0;
+        }
+    };
+    routh_rows(a, rows);
+    centres(rows);
+    // Rows `s^m` and `s^(m-1)` first; after `m - 3` steps the second is `s^2`'s.
     let row = if m == 2 {
-        r0
+        &rows[0]
     } else {
         for _ in 0..m - 3 {
-            let lead = *r1.first()?;
-            if lead == 0.0 {
-                return None;
-            }
-            let f = r0[0] / lead;
-            let next: Vec<f64> = (0..r0.len().saturating_sub(1))
-                .map(|j| r0[j + 1] - f * r1.get(j + 1).copied().unwrap_or(0.0))
-                .collect();
-            r0 = std::mem::replace(&mut r1, next);
+            routh_step(rows)?;
+            centres(rows);
         }
-        r1
+        &rows[1]
     };
-    let w2 = row.get(1).copied().unwrap_or(0.0) / row.first().copied()?;
+    let w2 = row.get(1).map_or(0.0, |b| b.c) / row.first()?.c;
     (w2.is_finite() && w2 > 0.0).then_some(w2)
+}
+
+/// The first two rows of the Routh array of the polynomial `a` (descending): the even
+/// and the odd coefficients.
+fn routh_rows(a: &[Ball], rows: &mut [Vec<Ball>; 2]) {
+    let [r0, r1] = rows;
+    r0.clear();
+    r1.clear();
+    r0.extend(a.iter().step_by(2).copied());
+    r1.extend(a.iter().skip(1).step_by(2).copied());
+}
+
+/// One step of the Routh array: the next row `r0[j + 1] - (r0[0] / r1[0]) r1[j + 1]`,
+/// in place in `r0` (each entry read before it is written), then the rows swapped;
+/// `None` when the second row is empty or its lead holds zero.
+fn routh_step(rows: &mut [Vec<Ball>; 2]) -> Option<()> {
+    let [r0, r1] = rows;
+    let f = r0[0].div(*r1.first()?)?;
+    let len = r0.len().saturating_sub(1);
+    for j in 0..len {
+        let b = r1.get(j + 1).copied().unwrap_or(Ball::exact(0.0));
+        r0[j] = r0[j + 1] - f * b;
+    }
+    r0.truncate(len);
+    std::mem::swap(r0, r1);
+    Some(())
 }
 
 /// Touching brackets merged; a merged bracket wider than `bracket_rel` becomes
@@ -1259,6 +1275,7 @@ mod tests {
     fn a_pair_on_the_axis_has_the_routh_auxiliary_frequency() {
         // (s² + ω²) times a stable factor, degrees 2 to 5: ω² from the row A s² + B.
         let w = 1.7f64;
+        let mut rows = [Vec::new(), Vec::new()];
         for other in [
             vec![],
             vec![Complex::new(-0.5, 0.0)],
@@ -1273,13 +1290,13 @@ mod tests {
             roots.extend(other);
             let mut c = Vec::new();
             expand(&roots, &mut c);
-            let w2 = pair_frequency(&balls(&c)).expect("frequency");
+            let w2 = pair_frequency(&balls(&c), &mut rows).expect("frequency");
             assert!((w2 - w * w).abs() < 1e-12, "{} roots: {w2}", roots.len());
         }
         // Real roots 1 and -2: the ratio is negative, no pair.
         let mut c = Vec::new();
         expand(&[Complex::new(1.0, 0.0), Complex::new(-2.0, 0.0)], &mut c);
-        assert!(pair_frequency(&balls(&c)).is_none());
+        assert!(pair_frequency(&balls(&c), &mut rows).is_none());
     }
 
     #[test]
