@@ -522,3 +522,26 @@ fn crossings_narrowed_on_the_guard_agree_with_the_eigenvalue_search_in_their_bra
         }
     }
 }
+
+#[test]
+fn the_largest_real_parts_at_the_ends_are_the_closed_form_ones() {
+    // x'' + c x' + 4 x = 0 with c = v - 3 on [1, 2]: stable throughout, the roots a
+    // pair of real part -c/2 (|c| < 4), so 1 at v = 1 and 0.5 at v = 2 below zero.
+    let a = oscillator(|v| 3.0 - v, |_| 4.0);
+    let s = stability(&a, Some((0, 1)), 1.0, 2.0, &StabilityOptions::default()).unwrap();
+    assert!(s.certified() && s.changes.is_empty());
+    let (lo, hi) = s.max_real().unwrap();
+    assert!(
+        close(lo, -1.0, 1e-12) && close(hi, -0.5, 1e-12),
+        "{lo} {hi}"
+    );
+    // The error for a range without a crossing carries the same margins.
+    match s.critical_speed() {
+        Err(AnalysisError::NoCrossing {
+            max_real_lo,
+            max_real_hi,
+            ..
+        }) => assert_eq!((max_real_lo, max_real_hi), (lo, hi)),
+        other => panic!("expected NoCrossing, got {other:?}"),
+    }
+}

@@ -60,8 +60,9 @@
 //! their Routh counts and each bracket between two different counts is narrowed on the
 //! guard itself, on the threshold line of the bracket's middle speed, to
 //! [`StabilityOptions::rel_tol`] (the same zero as either route's margin, to the same
-//! accuracy), with the crossing root `σ + iω` from the guard's Routh array: no
-//! eigenvalues but at the range's ends. Elsewhere the roots above the threshold are
+//! accuracy), with the crossing root `σ + iω` from the guard's Routh array, and the
+//! counts at the range's ends are the guard's too: no eigenvalues at all
+//! ([`Stability::max_real`] computes the ends' spectra on demand). Elsewhere the roots above the threshold are
 //! counted by the eigenvalues at every bracket's ends, and each change of the count is
 //! narrowed by the ITP root finder on the continuous margin of the chosen [`Route`], to
 //! [`StabilityOptions::rel_tol`].
@@ -111,6 +112,7 @@ use nalgebra::{Complex, DMatrix};
 
 use super::error::{AnalysisError, Result};
 use super::kernel::Work;
+use super::modes::max_real_part;
 use super::options::{CriticalSpeedOptions, Crossing, Direction, Tolerance};
 use super::routh::critical_speed_routh;
 use super::search::{Sample, itp};
@@ -269,8 +271,8 @@ pub struct Stability {
     /// accuracy resolves) but the counts at both ends and at eight speeds inside agree:
     /// no change is reported there, and none is certified absent.
     pub unresolved: Vec<(f64, f64)>,
-    /// Largest real part of the eigenvalues at `lo` and at `hi`.
-    pub max_real: (f64, f64),
+    /// The state matrices at `lo` and at `hi`, for [`Stability::max_real`].
+    ends: (DMatrix<f64>, DMatrix<f64>),
     /// State matrices evaluated.
     pub evaluations: usize,
     /// Exclusion boxes tested.
@@ -313,12 +315,20 @@ impl Stability {
         self.windows.iter().filter(|w| w.is_stable())
     }
 
+    /// The largest real part of the eigenvalues at `lo` and at `hi`, computed on
+    /// demand from the state matrices there (the analysis itself needs no eigenvalues
+    /// at the range's ends where the guard counts the roots).
+    pub fn max_real(&self) -> Result<(f64, f64)> {
+        Ok((max_real_part(&self.ends.0)?, max_real_part(&self.ends.1)?))
+    }
+
     fn no_crossing(&self) -> AnalysisError {
+        let (max_real_lo, max_real_hi) = self.max_real().unwrap_or((f64::NAN, f64::NAN));
         AnalysisError::NoCrossing {
             lo: self.lo,
             hi: self.hi,
-            max_real_lo: self.max_real.0,
-            max_real_hi: self.max_real.1,
+            max_real_lo,
+            max_real_hi,
         }
     }
 }
@@ -380,8 +390,13 @@ impl Run<'_> {
 
     fn count(&mut self, v: f64) -> Result<Count> {
         let a = self.matrix(v)?;
+        self.count_of(&a)
+    }
+
+    /// The count of the state matrix `a`.
+    fn count_of(&mut self, a: &DMatrix<f64>) -> Result<Count> {
         let mut roots = Vec::new();
-        let scale = self.work.eigenvalues(&a, &mut roots)?;
+        let scale = self.work.eigenvalues(a, &mut roots)?;
         roots.sort_by(|p, q| q.re.total_cmp(&p.re).then(q.im.total_cmp(&p.im)));
         let sigma = self.opts.tolerance.threshold(scale);
         let margins: Vec<f64> = roots.iter().map(|z| z.re - sigma).collect();
@@ -925,11 +940,13 @@ fn assemble(
     let mut changes: Vec<Change> = Vec::new();
     let mut uncertified: Vec<(f64, f64)> = Vec::new();
     let mut unresolved = Vec::new();
-    let first = run.count(lo)?;
-    let max_lo = first
-        .margins
-        .first()
-        .map_or(f64::NAN, |_| first.roots[0].re);
+    // The guard's count at `lo` where it certified the first segment; the
+    // eigenvalues there otherwise.
+    let ends = (run.matrix(lo)?, run.matrix(hi)?);
+    let first = match segments.first().and_then(|s| s.count) {
+        Some(c) => Count::bare(c),
+        None => run.count_of(&ends.0)?,
+    };
     let mut at = (lo, first);
     for (i, seg) in segments.iter().enumerate() {
         let last = i + 1 == segments.len();
@@ -943,21 +960,16 @@ fn assemble(
             }
             _ => None,
         };
-        if let Some((c, change)) = known
-            && !last
-        {
+        if let Some((c, change)) = known {
             changes.extend(change);
             at = (end, Count::bare(c));
             continue;
         }
-        let cy = run.count(end)?;
-        if let Some((c, change)) = known
-            && cy.above == c
-        {
-            changes.extend(change);
-            at = (end, cy);
-            continue;
-        }
+        let cy = if last {
+            run.count_of(&ends.1)?
+        } else {
+            run.count(end)?
+        };
         if at.1.roots.is_empty() {
             at.1 = run.count(at.0)?;
         }
@@ -1029,7 +1041,6 @@ fn assemble(
         }
         at = (end, cy);
     }
-    let max_hi = at.1.roots.first().map_or(f64::NAN, |z| z.re);
     // Windows between the changes.
     let mut windows = Vec::with_capacity(changes.len() + 1);
     let mut from = lo;
@@ -1055,7 +1066,7 @@ fn assemble(
         windows,
         uncertified,
         unresolved,
-        max_real: (max_lo, max_hi),
+        ends,
         evaluations: run.evaluations,
         boxes: spent.boxes,
         inclusion_tests: spent.inclusions,
