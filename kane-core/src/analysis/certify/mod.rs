@@ -297,7 +297,7 @@ impl Stability {
             .iter()
             .find(|c| c.destabilises())
             .map(|c| c.crossing)
-            .ok_or(self.no_crossing())
+            .ok_or_else(|| self.no_crossing())
     }
 
     /// The first change of the verdict, either way, as the sampled searches report it
@@ -307,7 +307,7 @@ impl Stability {
             .iter()
             .find(|c| c.destabilises() || c.stabilises())
             .map(|c| c.crossing)
-            .ok_or(self.no_crossing())
+            .ok_or_else(|| self.no_crossing())
     }
 
     /// The stable windows.
