@@ -371,11 +371,17 @@ fn spread(z: &mut [Complex<f64>], strip: (f64, f64)) -> Vec<bool> {
     pinned
 }
 
+/// The sum a pass aims the next interval at (see [`grow`]): 0.7 of the pass mark
+/// leaves room for the sum's growth being faster than linear, where a failed test
+/// costs a test. Against 0.5, the paper's bogie takes 246 tests instead of 281 and
+/// 2 000 random bogies and wagons 6 % and 5 % less time, with the same crossings.
+const AIM: f64 = 0.7;
+
 /// How much wider the next interval after a pass is: the test's sum grows about
-/// linearly with the width, so the width that would have given a half, at most 2.
+/// linearly with the width, so the width that would have given [`AIM`], at most 2.
 fn grow(sum: f64) -> f64 {
     if sum > 0.0 {
-        (0.5 / sum).clamp(1.0, 2.0)
+        (AIM / sum).clamp(1.0, 2.0)
     } else {
         2.0
     }
