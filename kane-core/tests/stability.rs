@@ -545,3 +545,28 @@ fn the_largest_real_parts_at_the_ends_are_the_closed_form_ones() {
         other => panic!("expected NoCrossing, got {other:?}"),
     }
 }
+
+#[test]
+fn a_model_too_large_for_the_guard_gets_no_wide_pieces() {
+    // Four uncoupled oscillators x'' + (a_i + v / 10) x' + k_i x = 0 (8 states),
+    // declared degrees (0, 7): a guard of degree 7 * 7 = 49, above what is tried,
+    // and no root at zero. Stable on [1, 10] (every damping positive).
+    let (a, k) = ([0.5, 1.0, 2.0, 3.0], [1.0, 4.0, 9.0, 16.0]);
+    let m = |v: f64| {
+        let mut m = DMatrix::zeros(8, 8);
+        for i in 0..4 {
+            m[(2 * i, 2 * i + 1)] = 1.0;
+            m[(2 * i + 1, 2 * i)] = -k[i];
+            m[(2 * i + 1, 2 * i + 1)] = -(a[i] + v / 10.0);
+        }
+        Ok(m)
+    };
+    let s = stability(m, Some((0, 7)), 1.0, 10.0, &StabilityOptions::default()).unwrap();
+    assert!(s.certified() && s.changes.is_empty());
+    assert_eq!(s.windows.len(), 1);
+    assert_eq!(s.windows[0].unstable_roots, 0);
+    // Standard pieces only (ratio at most 10^(4/7) each: two on [1, 10]), each its 8
+    // nodes and a check speed, and the range's two ends; a wide piece would have
+    // added 9 more.
+    assert_eq!(s.evaluations, 2 * 9 + 2, "{}", s.evaluations);
+}

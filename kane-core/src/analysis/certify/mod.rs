@@ -574,6 +574,7 @@ where
     };
     let mut spent = Spent::default();
     let mut segments: Vec<Segment> = Vec::new();
+    let at_lo = run.matrix(lo)?;
     match degrees {
         Some(deg) => {
             // The guard first, on wide pieces; what it leaves undecided is covered by
@@ -581,8 +582,10 @@ where
             // elsewhere.
             let mut parts: Vec<(f64, f64)> = Vec::new();
             let mut ranges: Vec<Range> = Vec::new();
-            // A model whose guard degree is too high says so on its first piece.
-            let mut usable = true;
+            // A model whose guard degree is too high says so on its first piece; one
+            // too large for a guard even with the roots at zero at `lo` divided out
+            // gets no wide pieces.
+            let mut usable = guard_fits(&mut run.work, &at_lo, deg)?;
             for (a, b) in pieces(lo, hi, deg, WIDE) {
                 let found: Vec<Range> = if usable {
                     let (piece, segs) = light_piece(&mut run, (a, b), deg)?;
@@ -666,7 +669,29 @@ where
         }
         None => push_segment(&mut segments, hi, Kind::Uncertified),
     }
-    assemble(&mut run, lo, hi, &segments, spent)
+    assemble(&mut run, (lo, at_lo), hi, &segments, spent)
+}
+
+/// False when the model's wide pieces cannot have a guard ([`guard::tried`]): its
+/// degree is too high for the state matrix `a`'s size less the roots at zero there
+/// (structural zeros, which every piece divides out, are at zero there too). A root
+/// near zero over part of the range only could cost a wide piece its guard, never a
+/// certificate: the standard pieces still try the guard with their own count. The
+/// eigenvalues are computed only where the size alone is too high.
+fn guard_fits(work: &mut Work, a: &DMatrix<f64>, (jlo, jhi): (i32, i32)) -> Result<bool> {
+    let d = usize::try_from(jhi - jlo)
+        .unwrap_or(usize::MAX)
+        .saturating_add(1);
+    if guard::tried(a.nrows(), d) {
+        return Ok(true);
+    }
+    let mut roots = Vec::new();
+    let scale = work.eigenvalues(a, &mut roots)?;
+    let zeros = roots
+        .iter()
+        .filter(|z| z.norm() <= piece::ZERO_ROOT * scale)
+        .count();
+    Ok(guard::tried(a.nrows() - zeros, d))
 }
 
 /// A range the guard's wide pieces left: its ends (speeds) and, where decided, its
@@ -932,7 +957,7 @@ const RUN: f64 = 4.0;
 /// and the windows; with the tests spent on the segments.
 fn assemble(
     run: &mut Run<'_>,
-    lo: f64,
+    (lo, at_lo): (f64, DMatrix<f64>),
     hi: f64,
     segments: &[Segment],
     spent: Spent,
@@ -942,7 +967,7 @@ fn assemble(
     let mut unresolved = Vec::new();
     // The guard's count at `lo` where it certified the first segment; the
     // eigenvalues there otherwise.
-    let ends = (run.matrix(lo)?, run.matrix(hi)?);
+    let ends = (at_lo, run.matrix(hi)?);
     let first = match segments.first().and_then(|s| s.count) {
         Some(c) => Count::bare(c),
         None => run.count_of(&ends.0)?,

@@ -17,7 +17,7 @@ pub(super) const MAX_NODES: usize = 201;
 /// A root within this fraction of a node's spectral scale of zero, at every node and at
 /// the check speed, is a structural zero root (an ignorable coordinate's double zero
 /// root, say) and is divided out.
-const ZERO_ROOT: f64 = 1e-7;
+pub(super) const ZERO_ROOT: f64 = 1e-7;
 
 /// A root whose real part (normalised) is this small at two nodes or more makes the
 /// piece marginal: a conservative system's roots on the imaginary axis (real parts of
