@@ -62,10 +62,10 @@
 //! [`StabilityOptions::rel_tol`] (the same zero as either route's margin, to the same
 //! accuracy), with the crossing root `σ + iω` from the guard's Routh array, and the
 //! counts at the range's ends are the guard's too: no eigenvalues at all
-//! ([`Stability::max_real`] computes the ends' spectra on demand). Elsewhere the roots above the threshold are
-//! counted by the eigenvalues at every bracket's ends, and each change of the count is
-//! narrowed by the ITP root finder on the continuous margin of the chosen [`Route`], to
-//! [`StabilityOptions::rel_tol`].
+//! ([`Stability::max_real`] computes the ends' spectra on demand). Elsewhere the roots
+//! above the threshold are counted by the eigenvalues at every bracket's ends, and each
+//! change of the count is narrowed by the ITP root finder on the continuous margin of
+//! the chosen [`Route`], to [`StabilityOptions::rel_tol`].
 //!
 //! # What is certified, and what is not
 //!
@@ -375,6 +375,9 @@ impl Count {
     }
 }
 
+/// The eigenvalues of a state matrix and its spectral scale.
+type Spectrum = (Vec<Complex<f64>>, f64);
+
 struct Run<'a> {
     state_at: &'a mut dyn FnMut(f64) -> Result<DMatrix<f64>>,
     work: Work,
@@ -395,17 +398,28 @@ impl Run<'_> {
 
     /// The count of the state matrix `a`.
     fn count_of(&mut self, a: &DMatrix<f64>) -> Result<Count> {
+        let (roots, scale) = self.spectrum(a)?;
+        Ok(self.count_from(roots, scale))
+    }
+
+    /// The eigenvalues of `a` and its spectral scale.
+    fn spectrum(&mut self, a: &DMatrix<f64>) -> Result<Spectrum> {
         let mut roots = Vec::new();
         let scale = self.work.eigenvalues(a, &mut roots)?;
+        Ok((roots, scale))
+    }
+
+    /// The count of the eigenvalues `roots` of a matrix of spectral scale `scale`.
+    fn count_from(&self, mut roots: Vec<Complex<f64>>, scale: f64) -> Count {
         roots.sort_by(|p, q| q.re.total_cmp(&p.re).then(q.im.total_cmp(&p.im)));
         let sigma = self.opts.tolerance.threshold(scale);
         let margins: Vec<f64> = roots.iter().map(|z| z.re - sigma).collect();
         let above = margins.iter().filter(|m| **m > 0.0).count();
-        Ok(Count {
+        Count {
             above,
             margins,
             roots,
-        })
+        }
     }
 
     /// The change between `x` (count `cx`) and `y` (count `cy`), narrowed.
@@ -575,6 +589,14 @@ where
     let mut spent = Spent::default();
     let mut segments: Vec<Segment> = Vec::new();
     let at_lo = run.matrix(lo)?;
+    // The spectrum at `lo`, where the size alone rules out a guard (see
+    // `guard_fits`); the assembly counts with it.
+    let lo_spectrum = match degrees {
+        Some(deg) if !guard::tried(at_lo.nrows(), piece::node_count(deg)) => {
+            Some(run.spectrum(&at_lo)?)
+        }
+        _ => None,
+    };
     match degrees {
         Some(deg) => {
             // The guard first, on wide pieces; what it leaves undecided is covered by
@@ -585,7 +607,7 @@ where
             // A model whose guard degree is too high says so on its first piece; one
             // too large for a guard even with the roots at zero at `lo` divided out
             // gets no wide pieces.
-            let mut usable = guard_fits(&mut run.work, &at_lo, deg)?;
+            let mut usable = guard_fits(at_lo.nrows(), lo_spectrum.as_ref(), deg);
             for (a, b) in pieces(lo, hi, deg, WIDE) {
                 let found: Vec<Range> = if usable {
                     let (piece, segs) = light_piece(&mut run, (a, b), deg)?;
@@ -669,29 +691,20 @@ where
         }
         None => push_segment(&mut segments, hi, Kind::Uncertified),
     }
-    assemble(&mut run, (lo, at_lo), hi, &segments, spent)
+    assemble(&mut run, (lo, at_lo, lo_spectrum), hi, &segments, spent)
 }
 
 /// False when the model's wide pieces cannot have a guard ([`guard::tried`]): its
-/// degree is too high for the state matrix `a`'s size less the roots at zero there
+/// degree is too high for the size of the state matrix at `lo` less its roots at zero
 /// (structural zeros, which every piece divides out, are at zero there too). A root
 /// near zero over part of the range only could cost a wide piece its guard, never a
 /// certificate: the standard pieces still try the guard with their own count. The
-/// eigenvalues are computed only where the size alone is too high.
-fn guard_fits(work: &mut Work, a: &DMatrix<f64>, (jlo, jhi): (i32, i32)) -> Result<bool> {
-    let d = usize::try_from(jhi - jlo)
-        .unwrap_or(usize::MAX)
-        .saturating_add(1);
-    if guard::tried(a.nrows(), d) {
-        return Ok(true);
-    }
-    let mut roots = Vec::new();
-    let scale = work.eigenvalues(a, &mut roots)?;
-    let zeros = roots
-        .iter()
-        .filter(|z| z.norm() <= piece::ZERO_ROOT * scale)
-        .count();
-    Ok(guard::tried(a.nrows() - zeros, d))
+/// spectrum at `lo` (eigenvalues and scale) is taken only where the size `n` alone
+/// is too high; without it the guard fits.
+fn guard_fits(n: usize, spectrum: Option<&Spectrum>, deg: (i32, i32)) -> bool {
+    spectrum.is_none_or(|(roots, scale)| {
+        guard::tried(n - piece::zero_roots(roots, *scale), piece::node_count(deg))
+    })
 }
 
 /// A range the guard's wide pieces left: its ends (speeds) and, where decided, its
@@ -957,7 +970,7 @@ const RUN: f64 = 4.0;
 /// and the windows; with the tests spent on the segments.
 fn assemble(
     run: &mut Run<'_>,
-    (lo, at_lo): (f64, DMatrix<f64>),
+    (lo, at_lo, lo_spectrum): (f64, DMatrix<f64>, Option<Spectrum>),
     hi: f64,
     segments: &[Segment],
     spent: Spent,
@@ -966,11 +979,13 @@ fn assemble(
     let mut uncertified: Vec<(f64, f64)> = Vec::new();
     let mut unresolved = Vec::new();
     // The guard's count at `lo` where it certified the first segment; the
-    // eigenvalues there otherwise.
+    // eigenvalues there otherwise (computed already where the model is too large
+    // for a guard).
     let ends = (at_lo, run.matrix(hi)?);
-    let first = match segments.first().and_then(|s| s.count) {
-        Some(c) => Count::bare(c),
-        None => run.count_of(&ends.0)?,
+    let first = match (segments.first().and_then(|s| s.count), lo_spectrum) {
+        (Some(c), _) => Count::bare(c),
+        (None, Some((roots, scale))) => run.count_from(roots, scale),
+        (None, None) => run.count_of(&ends.0)?,
     };
     let mut at = (lo, first);
     for (i, seg) in segments.iter().enumerate() {

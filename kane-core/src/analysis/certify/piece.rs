@@ -17,7 +17,22 @@ pub(super) const MAX_NODES: usize = 201;
 /// A root within this fraction of a node's spectral scale of zero, at every node and at
 /// the check speed, is a structural zero root (an ignorable coordinate's double zero
 /// root, say) and is divided out.
-pub(super) const ZERO_ROOT: f64 = 1e-7;
+const ZERO_ROOT: f64 = 1e-7;
+
+/// The interpolation nodes a piece of the exponent range `(jlo, jhi)` takes.
+pub(super) fn node_count((jlo, jhi): (i32, i32)) -> usize {
+    usize::try_from(jhi - jlo)
+        .unwrap_or(usize::MAX)
+        .saturating_add(1)
+}
+
+/// The roots within [`ZERO_ROOT`] of the spectral scale `scale` of zero.
+pub(super) fn zero_roots(roots: &[Complex<f64>], scale: f64) -> usize {
+    roots
+        .iter()
+        .filter(|z| z.norm() <= ZERO_ROOT * scale)
+        .count()
+}
 
 /// A root whose real part (normalised) is this small at two nodes or more makes the
 /// piece marginal: a conservative system's roots on the imaginary axis (real parts of
@@ -189,9 +204,7 @@ impl Piece {
         work: &mut Work,
         mut balls: Option<&mut Vec<Vec<Ball>>>,
     ) -> Result<Piece> {
-        let d = usize::try_from(jhi - jlo)
-            .unwrap_or(usize::MAX)
-            .saturating_add(1);
+        let d = node_count((jlo, jhi));
         if d > MAX_NODES {
             return Err(AnalysisError::InvalidOption {
                 what: format!(
@@ -323,7 +336,7 @@ impl Piece {
         // Structural zero roots: as many as every speed has.
         let zeros = raw
             .iter()
-            .map(|(ev, s)| ev.iter().filter(|z| z.norm() <= ZERO_ROOT * s).count())
+            .map(|(ev, s)| zero_roots(ev, *s))
             .min()
             .unwrap_or(0);
         let mut deflated: Vec<Vec<Complex<f64>>> = raw
