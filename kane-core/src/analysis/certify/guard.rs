@@ -245,9 +245,11 @@ struct Tables {
     points: Vec<f64>,
     /// `1 / Π_{j≠i} (t_i - t_j)`, the points' barycentric weights.
     weights: Vec<f64>,
-    /// The Bernstein basis of degree `N` on `[-1, 1]` at the points, `i * (N + 1) + k`.
+    /// The Bernstein basis of degree `N` on `[-1, 1]` at the points, column-major
+    /// (`k * (N + 1) + i` for point `i`, basis polynomial `k`).
     colloc: Vec<f64>,
-    /// Its inverse (values at the points to Bernstein coefficients, approximately).
+    /// Its inverse (values at the points to Bernstein coefficients, approximately),
+    /// column-major.
     inverse: Vec<f64>,
     /// Bound on the Lebesgue constant of the `N + 1` points.
     lebesgue: f64,
@@ -273,7 +275,7 @@ impl Tables {
             bernstein(n, k, (points[i] + 1.0) / 2.0)
         });
         let inverse = colloc.clone().try_inverse()?;
-        let row_major = |m: &DMatrix<f64>| -> Vec<f64> { m.transpose().as_slice().to_vec() };
+        let column_major = |m: &DMatrix<f64>| -> Vec<f64> { m.as_slice().to_vec() };
         let weights = (0..=n)
             .map(|i| {
                 let p: f64 = (0..=n)
@@ -284,8 +286,8 @@ impl Tables {
             })
             .collect();
         let t = Rc::new(Tables {
-            colloc: row_major(&colloc),
-            inverse: row_major(&inverse),
+            colloc: column_major(&colloc),
+            inverse: column_major(&inverse),
             weights,
             points,
             lebesgue: 2.0 / std::f64::consts::PI * ((n + 1) as f64).ln() + 1.0,
@@ -317,12 +319,18 @@ fn bernstein(n: usize, k: usize, u: f64) -> f64 {
 
 /// `g1`: the Hurwitz determinant of order `m - 1` of the degree-`m` polynomial with
 /// coefficients `a` (descending), an unbounded ball when elimination cannot decide a
-/// pivot.
+/// pivot. Orders up to 3 by their expansions (division-free, so no pivot to decide,
+/// and a third of the elimination's work): `a1`, `a1 a2 - a0 a3` and
+/// `a1 (a2 a3 - a1 a4) - a0 a3²`.
 fn hurwitz(a: &[Ball], h: &mut Vec<Ball>) -> Ball {
     let m = a.len() - 1;
     let k = m.saturating_sub(1);
-    if k == 0 {
-        return Ball::exact(1.0);
+    match k {
+        0 => return Ball::exact(1.0),
+        1 => return a[1],
+        2 => return a[1] * a[2] - a[0] * a[3],
+        3 => return a[1] * (a[2] * a[3] - a[1] * a[4]) - a[0] * (a[3] * a[3]),
+        _ => {}
     }
     h.clear();
     for i in 0..k {
@@ -494,8 +502,15 @@ impl Guard {
         Guard::ready(m, d, coef, err)
     }
 
-    /// The guard from its node data (its degree tried).
-    fn ready(m: usize, d: usize, coef: [Vec<f64>; 2], err: [Vec<f64>; 2]) -> Made {
+    /// The guard from its node data (its degree tried): to each error bound is added
+    /// the rounding allowance of the interpolation in [`Guard::coefficients`].
+    fn ready(m: usize, d: usize, coef: [Vec<f64>; 2], mut err: [Vec<f64>; 2]) -> Made {
+        let round = 4.0 * (d + 2) as f64 * f64::EPSILON;
+        for (q, r) in coef.iter().zip(err.iter_mut()) {
+            for (qj, rj) in q.iter().zip(r.iter_mut()) {
+                *rj = (*rj + round * qj.abs()) * (1.0 + 2.0 * f64::EPSILON);
+            }
+        }
         // (The degree is tried: `unbuilt` checked it.)
         let n = degree(m, d);
         let Some(tables) = Tables::of(n) else {
@@ -512,22 +527,29 @@ impl Guard {
     }
 
     /// The shifted polynomial's coefficients at `x`, as balls, for edge `e`.
+    ///
+    /// Each centre `Σ_k ℓ_k q_kj` is within `4 (D + 2) ε Σ_k |ℓ_k q_kj|` of its exact
+    /// sum; that allowance is in the error bounds already ([`Guard::ready`] adds
+    /// `4 (D + 2) ε |q_kj|` to each), so the radius is `Σ_k |ℓ_k| err_kj`, inflated for
+    /// its own rounding (`D` positive terms). A node at a time: the `m + 1` sums are
+    /// independent and run side by side.
     fn coefficients(&self, basis: &[f64], e: usize, out: &mut Vec<Ball>) {
         let m1 = self.m + 1;
-        let round = 4.0 * (self.d + 2) as f64 * f64::EPSILON;
         out.clear();
-        for j in 0..m1 {
-            let (mut c, mut r, mut size) = (0.0, 0.0, 0.0);
-            for (k, l) in basis.iter().enumerate() {
-                let q = self.coef[e][k * m1 + j];
-                c += l * q;
-                r += l.abs() * self.err[e][k * m1 + j];
-                size += (l * q).abs();
+        out.resize(m1, Ball::exact(0.0));
+        let nodes = self.coef[e]
+            .chunks_exact(m1)
+            .zip(self.err[e].chunks_exact(m1));
+        for (l, (q, err)) in basis.iter().zip(nodes) {
+            let la = l.abs();
+            for ((o, qj), ej) in out.iter_mut().zip(q).zip(err) {
+                o.c += l * qj;
+                o.r += la * ej;
             }
-            out.push(Ball::new(
-                c,
-                (r + round * size) * (1.0 + 4.0 * f64::EPSILON),
-            ));
+        }
+        let up = 1.0 + 2.0 * (self.d + 2) as f64 * f64::EPSILON;
+        for o in out.iter_mut() {
+            o.r *= up;
         }
     }
 
@@ -716,21 +738,27 @@ impl Guard {
         if n1 > MAX_DEGREE + 1 || vals.len() != n1 {
             return None;
         }
+        // Both products a column at a time: `n1` independent sums, which the
+        // processor runs side by side (a row at a time, each sum waits on its last
+        // addition). The residuals' rounding bound holds in any order of summation.
         let mut beta = Coefs::zeros(n1);
-        for (i, b) in beta.iter_mut().enumerate() {
-            let row = &self.tables.inverse[i * n1..(i + 1) * n1];
-            *b = row.iter().zip(vals).map(|(m, v)| m * v.c).sum();
+        for (col, v) in self.tables.inverse.chunks_exact(n1).zip(vals) {
+            for (b, m) in beta.iter_mut().zip(col) {
+                *b += m * v.c;
+            }
         }
         let gamma = 2.0 * (n1 + 2) as f64 * f64::EPSILON;
-        let mut worst: f64 = 0.0;
-        for (i, v) in vals.iter().enumerate() {
-            let row = &self.tables.colloc[i * n1..(i + 1) * n1];
-            let (mut p, mut size) = (0.0, 0.0);
-            for (c, b) in row.iter().zip(beta.iter()) {
-                p += c * b;
-                size += (c * b).abs();
+        let (mut p, mut size) = (Coefs::zeros(n1), Coefs::zeros(n1));
+        for (col, b) in self.tables.colloc.chunks_exact(n1).zip(beta.iter()) {
+            for ((pi, si), c) in p.iter_mut().zip(size.iter_mut()).zip(col) {
+                let t = c * b;
+                *pi += t;
+                *si += t.abs();
             }
-            worst = worst.max((v.c - p).abs() + v.r + gamma * (size + v.c.abs()));
+        }
+        let mut worst: f64 = 0.0;
+        for ((v, pi), si) in vals.iter().zip(p.iter()).zip(size.iter()) {
+            worst = worst.max((v.c - pi).abs() + v.r + gamma * (si + v.c.abs()));
         }
         let e = (self.tables.lebesgue * worst + TINY * (n1 * n1) as f64) * (1.0 + 1e-9);
         (e.is_finite() && beta.iter().all(|b| b.is_finite())).then_some(Form { beta, e })
