@@ -1172,8 +1172,10 @@ mod tests {
 
     #[test]
     fn hurwitz_determinant_is_orlandos_product() {
-        // Δ_{m-1} = (-1)^(m(m-1)/2) Π_{i<j} (μ_i + μ_j) for a monic polynomial.
-        let sets: [&[Complex<f64>]; 3] = [
+        // Δ_{m-1} = (-1)^(m(m-1)/2) Π_{i<j} (μ_i + μ_j) for a monic polynomial: degrees
+        // 2 to 4 by the expansions, 5 by elimination.
+        let sets: [&[Complex<f64>]; 4] = [
+            &[Complex::new(-0.7, 2.0), Complex::new(-0.7, -2.0)],
             &[
                 Complex::new(-1.0, 2.0),
                 Complex::new(-1.0, -2.0),
