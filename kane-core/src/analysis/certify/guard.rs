@@ -33,7 +33,11 @@
 //! The threshold is a strip `[σ1, σ2]` (it follows the spectral scale); the guards
 //! are taken at both edges, so on an interval where none vanishes the number of roots
 //! inside the strip is constant, and it is checked to be zero at the interval's
-//! midpoint by Routh counts at both edges.
+//! midpoint by Routh counts at both edges. The two edges' guards of one kind share a
+//! Bernstein form: the lower edge's, with its bound widened by a bound on their
+//! difference ([`Guard::both_edges`]), so each verdict and subdivision serves both,
+//! and only the zeros are narrowed edge by edge; where that leaves a part undecided,
+//! the piece is decided again with a form per guard.
 
 use super::ball::{Ball, determinant};
 use super::exclude::{EIGEN_ERROR, Kind};
@@ -815,6 +819,26 @@ impl Guard {
         }
     }
 
+    /// The form `f` of a guard at the strip's lower edge (samples `lower`) made to
+    /// hold for the same guard at its upper edge (samples `upper`) too: their
+    /// difference is a polynomial of degree `N` whose values at the points are within
+    /// `|c_upper - c_lower| + r_lower + r_upper`, so on the piece (and on each part of
+    /// it) within the Lebesgue constant times the largest of those, which is added to
+    /// the bound `E`. One form per kind of guard then decides both edges: the edges'
+    /// values differ by about the strip's width (`1e-10` relative for the default
+    /// tolerance), and half the forms, verdicts and subdivisions are spared. `None`
+    /// when a difference is not finite.
+    fn both_edges(&self, mut f: Form, lower: &[Ball], upper: &[Ball]) -> Option<Form> {
+        let worst = lower
+            .iter()
+            .zip(upper)
+            .map(|(a, b)| (b.c - a.c).abs() * (1.0 + 2.0 * f64::EPSILON) + a.r + b.r)
+            .fold(0.0f64, f64::max);
+        let e = (f.e + self.tables.lebesgue * worst) * (1.0 + 4.0 * f64::EPSILON);
+        f.e = e;
+        e.is_finite().then_some(f)
+    }
+
     /// The verdict on an interval from a guard's values at its Chebyshev points.
     #[cfg(test)]
     fn verdict(&self, vals: &[Ball]) -> Verdict {
@@ -903,9 +927,13 @@ impl Guard {
     /// part where a root stays inside the strip (between the zeros of the guards at
     /// its two edges) joins the brackets beside it; brackets that touch are merged,
     /// and a merged bracket wider than `bracket_rel` is left to the exclusion.
+    ///
+    /// The two edges' guards of one kind are first decided on one shared form
+    /// ([`Guard::both_edges`]); where that leaves a part undecided (the widening, the
+    /// strip's width times the guard's largest values on the piece, can swamp a guard
+    /// that is small on part of it), each guard is decided on its own form instead.
     pub fn cover(&self, piece: &Piece, bracket_rel: f64) -> Vec<Part> {
         let mut s = Scratch::default();
-        let mut out = Vec::new();
         // One evaluation first: a guard too noisy at the piece's middle is noisy on
         // most of it.
         if self
@@ -913,24 +941,61 @@ impl Guard {
             .iter()
             .any(|b| !(b.r.is_finite() && b.r <= NOISY * b.c.abs()))
         {
-            out.push(Part::Undecided(-1.0, 1.0));
-            return out;
+            return vec![Part::Undecided(-1.0, 1.0)];
         }
+        let sampled = self.sample(piece, &mut s);
+        let shared = self.cover_forms::<2>(piece, &sampled, bracket_rel, &mut s);
+        if shared.iter().all(|p| !matches!(p, Part::Undecided(..))) {
+            return shared;
+        }
+        self.cover_forms::<4>(piece, &sampled, bracket_rel, &mut s)
+    }
+
+    /// The four guards at the Chebyshev points of degree `N`.
+    fn sample(&self, piece: &Piece, s: &mut Scratch) -> Sampled {
         let mut sampled = Sampled {
             vals: std::array::from_fn(|_| Vec::with_capacity(self.n + 1)),
         };
         for &t in &self.tables.points {
-            let g = self.values(piece, t, &mut s);
+            let g = self.values(piece, t, s);
             for (v, gi) in sampled.vals.iter_mut().zip(g) {
                 v.push(gi);
             }
         }
-        // The forms on the whole piece from the samples; on a part, by subdivision.
-        // A guard without zero on an interval has none on its parts: its form is
+        sampled
+    }
+
+    /// [`Guard::cover`] from the samples with `K` forms: `K = 2`, one per kind of
+    /// guard for both strip edges, or `K = 4`, one per guard.
+    fn cover_forms<const K: usize>(
+        &self,
+        piece: &Piece,
+        sampled: &Sampled,
+        bracket_rel: f64,
+        s: &mut Scratch,
+    ) -> Vec<Part> {
+        let mut out = Vec::new();
+        // The guards form `g` decides.
+        let guards = |g: usize| {
+            if K == 2 {
+                [Some(g), Some(g + 2)]
+            } else {
+                [Some(g), None]
+            }
+        };
+        // The forms on the whole piece from the samples; on a part, by subdivision. A
+        // guard without zero on an interval has none on its parts: its form is
         // dropped (`None`) there.
-        let mut root: [Option<Form>; 4] = [None; 4];
-        for (r, v) in root.iter_mut().zip(&sampled.vals) {
-            let Some(f) = self.form(v) else {
+        let mut root: [Option<Form>; K] = [None; K];
+        for (g, r) in root.iter_mut().enumerate() {
+            let lower = &sampled.vals[g];
+            let f = self.form(lower);
+            let f = if K == 2 {
+                f.and_then(|f| self.both_edges(f, lower, &sampled.vals[g + 2]))
+            } else {
+                f
+            };
+            let Some(f) = f else {
                 out.push(Part::Undecided(-1.0, 1.0));
                 return out;
             };
@@ -939,7 +1004,7 @@ impl Guard {
         let mut stack = vec![(-1.0, 1.0, 0usize, root)];
         while let Some((x1, x2, depth, forms)) = stack.pop() {
             // The Bernstein form is in t (x = xc + h t): its first coefficient is at x1.
-            let verdicts: [Verdict; 4] = std::array::from_fn(|g| {
+            let verdicts: [Verdict; K] = std::array::from_fn(|g| {
                 forms[g]
                     .as_ref()
                     .map_or(Verdict::NoZero, |f| self.decide(f))
@@ -960,8 +1025,8 @@ impl Guard {
                         0.5
                     };
                     let xm = x1 + u * (x2 - x1);
-                    let (mut left, mut right) = ([None; 4], [None; 4]);
-                    for g in 0..4 {
+                    let (mut left, mut right) = ([None; K], [None; K]);
+                    for g in 0..K {
                         if let Some(f) = &forms[g]
                             && verdicts[g] != Verdict::NoZero
                         {
@@ -976,33 +1041,31 @@ impl Guard {
             }
             // Each zero narrowed; brackets merged where they overlap.
             let mut brackets: Vec<(f64, f64)> = Vec::new();
-            for (g, v) in verdicts.iter().enumerate() {
-                if let Verdict::OneZero(s1) = *v {
-                    // The guards at the strip's two edges have their zeros close
-                    // together: a bracket of the other edge's, or that bracket
-                    // widened by 0.3 of the bracket width on each side, whose ends
-                    // have this guard's signs holds its single zero too.
-                    let at = |x: f64| self.approx(&sampled, x, g).sign();
-                    let half = 0.5 * (piece.b - piece.a);
-                    let near = brackets.iter().find_map(|&(b1, b2)| {
-                        let w = 0.3 * bracket_rel * piece.speed(b1) / half;
-                        [(b1, b2), ((b1 - w).max(x1), (b2 + w).min(x2))]
-                            .into_iter()
-                            .find(|&(c1, c2)| at(c1) == s1 && at(c2) == -s1)
-                    });
-                    if let Some(b) = near {
-                        brackets.push(b);
-                        continue;
-                    }
-                    brackets.push(self.narrow(
-                        piece,
-                        &sampled,
-                        g,
-                        (x1, x2),
-                        s1,
-                        0.25 * bracket_rel,
-                    ));
+            // A verdict of one zero holds for every guard the form decides (a shared
+            // form's bound covers both edges), with the same sign at `x1`: each
+            // guard's zero is narrowed.
+            let zeros = verdicts.iter().enumerate().flat_map(|(g, v)| match *v {
+                Verdict::OneZero(s1) => guards(g).map(|h| h.map(|h| (h, s1))),
+                _ => [None, None],
+            });
+            for (g, s1) in zeros.flatten() {
+                // The guards at the strip's two edges have their zeros close
+                // together: a bracket of the other edge's, or that bracket widened by
+                // 0.3 of the bracket width on each side, whose ends have this guard's
+                // signs holds its single zero too.
+                let at = |x: f64| self.approx(sampled, x, g).sign();
+                let half = 0.5 * (piece.b - piece.a);
+                let near = brackets.iter().find_map(|&(b1, b2)| {
+                    let w = 0.3 * bracket_rel * piece.speed(b1) / half;
+                    [(b1, b2), ((b1 - w).max(x1), (b2 + w).min(x2))]
+                        .into_iter()
+                        .find(|&(c1, c2)| at(c1) == s1 && at(c2) == -s1)
+                });
+                if let Some(b) = near {
+                    brackets.push(b);
+                    continue;
                 }
+                brackets.push(self.narrow(piece, sampled, g, (x1, x2), s1, 0.25 * bracket_rel));
             }
             brackets.sort_by(|p, q| p.0.total_cmp(&q.0));
             let mut merged: Vec<(f64, f64)> = Vec::new();
@@ -1034,20 +1097,20 @@ impl Guard {
                 (Part::Certified(a, b, None), Some((r1, r2))) if a == r2 => run = Some((r1, b)),
                 (Part::Certified(a, b, None), _) => {
                     if let Some(r) = run {
-                        self.certify(piece, r, bracket_rel, &mut s, &mut done);
+                        self.certify(piece, r, bracket_rel, s, &mut done);
                     }
                     run = Some((a, b));
                 }
                 (p, _) => {
                     if let Some(r) = run.take() {
-                        self.certify(piece, r, bracket_rel, &mut s, &mut done);
+                        self.certify(piece, r, bracket_rel, s, &mut done);
                     }
                     done.push(p);
                 }
             }
         }
         if let Some(r) = run {
-            self.certify(piece, r, bracket_rel, &mut s, &mut done);
+            self.certify(piece, r, bracket_rel, s, &mut done);
         }
         merge_brackets(piece, done, bracket_rel)
     }
@@ -1459,6 +1522,82 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn one_form_holds_for_the_guards_at_both_edges() {
+        // Two edges' guards of one kind, 1e-9 (1 + x^5) apart: the lower edge's form,
+        // widened, is within its bound of the upper edge's guard everywhere (which the
+        // lower edge's bound alone is not), and decides the single zero of both.
+        let (guard, t) = degree_six();
+        let lower = |x: f64| (x - 0.3) * (2.0 + x * x);
+        let upper = |x: f64| lower(x) + 1e-9 * (1.0 + x.powi(5));
+        let at = |f: &dyn Fn(f64) -> f64| -> Vec<Ball> {
+            t.points.iter().map(|&x| Ball::new(f(x), 1e-14)).collect()
+        };
+        let (lo, up) = (at(&lower), at(&upper));
+        let alone = guard.form(&lo).unwrap();
+        let both = guard.both_edges(alone, &lo, &up).unwrap();
+        assert!(
+            both.e > alone.e + 2e-9 && both.e < 1e-8,
+            "{} {}",
+            alone.e,
+            both.e
+        );
+        let p = |x: f64| -> f64 {
+            let u = (x + 1.0) / 2.0;
+            (0..=guard.n)
+                .map(|k| both.beta[k] * bernstein(guard.n, k, u))
+                .sum()
+        };
+        let grid = (0..=200).map(|i| -1.0 + i as f64 / 100.0);
+        for x in grid.clone() {
+            assert!((upper(x) - p(x)).abs() <= both.e, "{x}");
+            assert!((lower(x) - p(x)).abs() <= both.e, "{x}");
+        }
+        assert!(grid.clone().any(|x| (upper(x) - p(x)).abs() > alone.e));
+        assert_eq!(guard.decide(&both), Verdict::OneZero(-1));
+        // A difference that is not finite decides nothing.
+        let mut bad = up.clone();
+        bad[3] = Ball::new(f64::INFINITY, 0.0);
+        assert!(guard.both_edges(alone, &lo, &bad).is_none());
+    }
+
+    #[test]
+    fn a_guard_small_beside_a_wide_strip_is_decided_edge_by_edge() {
+        // x'' + c(v) x' + x = 0, c = -0.0005 + 0.01 (v - 2)^2: the roots' real part
+        // -c/2 peaks at 2.5e-4 at v = 2, below the strip of a 1e-3 relative threshold
+        // (from about 7e-4 to 2.8e-3), so g1 = c + 2σ at the lower edge dips to about
+        // 9e-4 there, less than the edges' difference 2 (σ2 - σ1). The shared forms
+        // cannot decide around v = 2; the forms per edge certify the whole piece stable.
+        let a = |v: f64| {
+            let c = -0.0005 + 0.01 * (v - 2.0) * (v - 2.0);
+            DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, -c])
+        };
+        let mut f = |v: f64| Ok(a(v));
+        let (light, usable) = Piece::light(
+            &mut f,
+            (1.0, 3.0),
+            (0, 2),
+            crate::analysis::options::Tolerance::Relative(1e-3),
+            &mut crate::analysis::kernel::Work::new(),
+        )
+        .expect("light piece");
+        assert!(usable);
+        let Made::Ready(g) = Guard::of_coefficients(&light) else {
+            panic!("guard");
+        };
+        let mut s = Scratch::default();
+        let sampled = g.sample(&light, &mut s);
+        let shared = g.cover_forms::<2>(&light, &sampled, 1e-6, &mut s);
+        assert!(
+            shared.iter().any(|p| matches!(p, Part::Undecided(..))),
+            "{shared:?}"
+        );
+        assert_eq!(
+            g.cover(&light, 1e-6),
+            vec![Part::Certified(-1.0, 1.0, Some(0))]
+        );
     }
 
     #[test]
