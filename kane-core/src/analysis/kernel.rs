@@ -53,10 +53,27 @@ pub(crate) struct Routh {
     pub index: usize,
 }
 
+thread_local! {
+    /// A workspace handed back by [`Work::give`], for the thread's next [`Work::take`].
+    static SPARE: std::cell::RefCell<Option<Work>> = const { std::cell::RefCell::new(None) };
+}
+
 impl Work {
     /// An empty workspace; buffers grow on first use.
     pub fn new() -> Work {
         Work::default()
+    }
+
+    /// The workspace the thread's last caller handed back ([`Work::give`]), with its
+    /// buffers, else a new one: calls that each need a workspace allocate it once
+    /// per thread instead of once per call.
+    pub fn take() -> Work {
+        super::spare::take(&SPARE)
+    }
+
+    /// Hands the workspace back for the thread's next [`Work::take`].
+    pub fn give(self) {
+        super::spare::give(&SPARE, self);
     }
 
     /// Checks that `a` is a non-empty, square, finite matrix (`what` names it in

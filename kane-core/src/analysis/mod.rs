@@ -63,6 +63,7 @@ mod routh;
 mod scale;
 mod search;
 mod shape;
+mod spare;
 mod state;
 pub mod steady;
 

@@ -28,6 +28,23 @@ pub(super) struct Scratch {
     prev: Vec<Ball>,
 }
 
+thread_local! {
+    /// The buffers the last piece handed back ([`Scratch::give`]).
+    static SPARE: std::cell::RefCell<Option<Scratch>> = const { std::cell::RefCell::new(None) };
+}
+
+impl Scratch {
+    /// The buffers the thread's last piece handed back, else new ones.
+    pub fn take() -> Scratch {
+        crate::analysis::spare::take(&SPARE)
+    }
+
+    /// Hands the buffers back for the thread's next piece.
+    pub fn give(self) {
+        crate::analysis::spare::give(&SPARE, self);
+    }
+}
+
 /// The coefficients (descending, `out[0] = 1`) of `det(s I - A)` for the `n × n`
 /// column-major `a`, each entry known to within `rel` times its modulus plus `floor`
 /// (`(rel, floor)`: an entry computed with cancellation is off by more than its own

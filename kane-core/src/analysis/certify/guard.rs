@@ -43,6 +43,7 @@ use super::ball::{Ball, determinant};
 use super::exclude::{EIGEN_ERROR, Kind};
 use super::piece::Piece;
 use crate::analysis::illinois::illinois;
+use crate::analysis::spare;
 use nalgebra::{Complex, DMatrix};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -102,26 +103,34 @@ enum Verdict {
     Unknown,
 }
 
-/// Up to `MAX_DEGREE + 1` coefficients, held inline (a form is split and copied
-/// often; no allocation).
+/// Up to `C` coefficients, held inline (a form is split and copied often; no
+/// allocation). `C` is [`SMALL`] for guards of degree below it (the forms are then
+/// copied at a third of the size), else `MAX_DEGREE + 1`.
 #[derive(Clone, Copy)]
-struct Coefs {
-    a: [f64; MAX_DEGREE + 1],
+struct Coefs<const C: usize> {
+    a: [f64; C],
     len: usize,
 }
 
-impl Coefs {
-    /// `len` zeros (at most `MAX_DEGREE + 1`).
-    fn zeros(len: usize) -> Coefs {
+/// The inline capacity of the forms of guards of low degree (the paper's wheelset's
+/// is 12).
+const SMALL: usize = 16;
+
+/// The inline capacity of every other form.
+const LARGE: usize = MAX_DEGREE + 1;
+
+impl<const C: usize> Coefs<C> {
+    /// `len` zeros (at most `C`).
+    fn zeros(len: usize) -> Coefs<C> {
         Coefs {
-            a: [0.0; MAX_DEGREE + 1],
-            len: len.min(MAX_DEGREE + 1),
+            a: [0.0; C],
+            len: len.min(C),
         }
     }
 
-    /// The coefficients `x` (at most `MAX_DEGREE + 1` of them: more are dropped).
+    /// The coefficients `x` (at most `C` of them: more are dropped).
     #[cfg(test)]
-    fn of(x: &[f64]) -> Coefs {
+    fn of(x: &[f64]) -> Coefs<C> {
         let mut c = Coefs::zeros(x.len());
         let len = c.len;
         c.copy_from_slice(&x[..len]);
@@ -129,20 +138,20 @@ impl Coefs {
     }
 }
 
-impl std::ops::Deref for Coefs {
+impl<const C: usize> std::ops::Deref for Coefs<C> {
     type Target = [f64];
     fn deref(&self) -> &[f64] {
         &self.a[..self.len]
     }
 }
 
-impl std::ops::DerefMut for Coefs {
+impl<const C: usize> std::ops::DerefMut for Coefs<C> {
     fn deref_mut(&mut self) -> &mut [f64] {
         &mut self.a[..self.len]
     }
 }
 
-impl std::fmt::Debug for Coefs {
+impl<const C: usize> std::fmt::Debug for Coefs<C> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_list().entries(self.iter()).finish()
     }
@@ -151,18 +160,18 @@ impl std::fmt::Debug for Coefs {
 /// A guard on an interval `x = xc + h t`, `t` in `[-1, 1]`: the Bernstein
 /// coefficients (in `u = (t + 1) / 2`) of a polynomial `p` with `|g - p| <= e` there.
 #[derive(Clone, Copy, Debug)]
-struct Form {
-    beta: Coefs,
+struct Form<const C: usize> {
+    beta: Coefs<C>,
     e: f64,
 }
 
-impl Form {
+impl<const C: usize> Form<C> {
     /// The forms on `[0, u]` and `[u, 1]` of the interval (in `u`), by de Casteljau's
     /// algorithm: the same polynomial `p` restricted, so `e` still bounds `|g - p|`,
     /// plus the subdivision's rounding: each level's `a + u (b - a)` is within `5 ε`
     /// of the largest coefficient (the difference, the product and the sum rounded),
     /// and convex combinations carry earlier levels' errors without growth.
-    fn split(&self, u: f64) -> (Form, Form) {
+    fn split(&self, u: f64) -> (Form<C>, Form<C>) {
         let n1 = self.beta.len();
         // In place: after level `L`, `right[n1 - 1 - L]` is final (the right half's
         // coefficient), and `right[0]` the left half's `L`-th.
@@ -179,7 +188,7 @@ impl Form {
         // range; a coefficient that overflowed leaves the form undecidable.
         let e = (self.e + 6.0 * n1 as f64 * f64::EPSILON * big + TINY * (n1 * n1) as f64)
             * (1.0 + 4.0 * f64::EPSILON);
-        let finite = |b: &Coefs| b.iter().all(|x| x.is_finite());
+        let finite = |b: &Coefs<C>| b.iter().all(|x| x.is_finite());
         let e = if finite(&left) && finite(&right) {
             e
         } else {
@@ -670,14 +679,18 @@ impl Guard {
         line: f64,
         rel_tol: f64,
     ) -> Option<((f64, f64), f64)> {
-        let mut s = Scratch::default();
-        let (lo, hi) = self.narrow_on_line(piece, (x1, x2), (kind, line), rel_tol, &mut s)?;
-        if kind == 0 {
-            return Some(((lo, hi), 0.0));
-        }
-        self.on_line(piece, 0.5 * (lo + hi), kind, line, &mut s);
-        let w2 = pair_frequency(&s.coef, &mut s.rows)?;
-        Some(((lo, hi), w2.sqrt()))
+        let mut s = spare::take(&SPARE);
+        let found = (|| {
+            let (lo, hi) = self.narrow_on_line(piece, (x1, x2), (kind, line), rel_tol, &mut s)?;
+            if kind == 0 {
+                return Some(((lo, hi), 0.0));
+            }
+            self.on_line(piece, 0.5 * (lo + hi), kind, line, &mut s);
+            let w2 = pair_frequency(&s.coef, &mut s.rows)?;
+            Some(((lo, hi), w2.sqrt()))
+        })();
+        spare::give(&SPARE, s);
+        found
     }
 
     /// The bracket of [`Guard::crossing`] (guard `kind` on the line `line`).
@@ -734,12 +747,12 @@ impl Guard {
     /// inverse collocation matrix) and the bound `E >= |g - p|` on the interval from
     /// the residuals at the points (the Lebesgue constant times the largest, radii and
     /// rounding included); `None` when a value is not finite.
-    fn form(&self, vals: &[Ball]) -> Option<Form> {
+    fn form<const C: usize>(&self, vals: &[Ball]) -> Option<Form<C>> {
         let n1 = self.n + 1;
         if !vals.iter().all(|b| b.c.is_finite() && b.r.is_finite()) {
             return None;
         }
-        if n1 > MAX_DEGREE + 1 || vals.len() != n1 {
+        if n1 > C || vals.len() != n1 {
             return None;
         }
         // Both products a column at a time: `n1` independent sums, which the
@@ -752,7 +765,7 @@ impl Guard {
             }
         }
         let gamma = 2.0 * (n1 + 2) as f64 * f64::EPSILON;
-        let (mut p, mut size) = (Coefs::zeros(n1), Coefs::zeros(n1));
+        let (mut p, mut size) = (Coefs::<C>::zeros(n1), Coefs::<C>::zeros(n1));
         for (col, b) in self.tables.colloc.chunks_exact(n1).zip(beta.iter()) {
             for ((pi, si), c) in p.iter_mut().zip(size.iter_mut()).zip(col) {
                 let t = c * b;
@@ -773,7 +786,7 @@ impl Guard {
     /// ends have opposite signs beyond `E` and `p` is monotone with `dp/dt >= N/2 min
     /// Δβ` above `N^2 E`, the bound on the error's slope by Markov's inequality (the
     /// error `g - p` is a polynomial of degree `N` too).
-    fn decide(&self, form: &Form) -> Verdict {
+    fn decide<const C: usize>(&self, form: &Form<C>) -> Verdict {
         let (beta, e) = (&form.beta, form.e);
         if !(e.is_finite() && beta.iter().all(|b| b.is_finite())) {
             return Verdict::Unknown;
@@ -828,7 +841,12 @@ impl Guard {
     /// values differ by about the strip's width (`1e-10` relative for the default
     /// tolerance), and half the forms, verdicts and subdivisions are spared. `None`
     /// when a difference is not finite.
-    fn both_edges(&self, mut f: Form, lower: &[Ball], upper: &[Ball]) -> Option<Form> {
+    fn both_edges<const C: usize>(
+        &self,
+        mut f: Form<C>,
+        lower: &[Ball],
+        upper: &[Ball],
+    ) -> Option<Form<C>> {
         let worst = lower
             .iter()
             .zip(upper)
@@ -842,7 +860,7 @@ impl Guard {
     /// The verdict on an interval from a guard's values at its Chebyshev points.
     #[cfg(test)]
     fn verdict(&self, vals: &[Ball]) -> Verdict {
-        self.form(vals)
+        self.form::<LARGE>(vals)
             .map_or(Verdict::Unknown, |f| self.decide(&f))
     }
 
@@ -933,22 +951,38 @@ impl Guard {
     /// strip's width times the guard's largest values on the piece, can swamp a guard
     /// that is small on part of it), each guard is decided on its own form instead.
     pub fn cover(&self, piece: &Piece, bracket_rel: f64) -> Vec<Part> {
-        let mut s = Scratch::default();
+        let mut s = spare::take(&SPARE);
+        let parts = self.cover_in(piece, bracket_rel, &mut s);
+        spare::give(&SPARE, s);
+        parts
+    }
+
+    /// [`Guard::cover`] in the buffers `s`.
+    fn cover_in(&self, piece: &Piece, bracket_rel: f64, s: &mut Scratch) -> Vec<Part> {
         // One evaluation first: a guard too noisy at the piece's middle is noisy on
         // most of it.
         if self
-            .values(piece, 0.0, &mut s)
+            .values(piece, 0.0, s)
             .iter()
             .any(|b| !(b.r.is_finite() && b.r <= NOISY * b.c.abs()))
         {
             return vec![Part::Undecided(-1.0, 1.0)];
         }
-        let sampled = self.sample(piece, &mut s);
-        let shared = self.cover_forms::<2>(piece, &sampled, bracket_rel, &mut s);
+        let sampled = self.sample(piece, s);
+        let small = self.n < SMALL;
+        let shared = if small {
+            self.cover_forms::<2, SMALL>(piece, &sampled, bracket_rel, s)
+        } else {
+            self.cover_forms::<2, LARGE>(piece, &sampled, bracket_rel, s)
+        };
         if shared.iter().all(|p| !matches!(p, Part::Undecided(..))) {
             return shared;
         }
-        self.cover_forms::<4>(piece, &sampled, bracket_rel, &mut s)
+        if small {
+            self.cover_forms::<4, SMALL>(piece, &sampled, bracket_rel, s)
+        } else {
+            self.cover_forms::<4, LARGE>(piece, &sampled, bracket_rel, s)
+        }
     }
 
     /// The four guards at the Chebyshev points of degree `N`.
@@ -966,8 +1000,9 @@ impl Guard {
     }
 
     /// [`Guard::cover`] from the samples with `K` forms: `K = 2`, one per kind of
-    /// guard for both strip edges, or `K = 4`, one per guard.
-    fn cover_forms<const K: usize>(
+    /// guard for both strip edges, or `K = 4`, one per guard; each form holds up to `C`
+    /// coefficients.
+    fn cover_forms<const K: usize, const C: usize>(
         &self,
         piece: &Piece,
         sampled: &Sampled,
@@ -986,7 +1021,7 @@ impl Guard {
         // The forms on the whole piece from the samples; on a part, by subdivision. A
         // guard without zero on an interval has none on its parts: its form is
         // dropped (`None`) there.
-        let mut root: [Option<Form>; K] = [None; K];
+        let mut root: [Option<Form<C>>; K] = [None; K];
         for (g, r) in root.iter_mut().enumerate() {
             let lower = &sampled.vals[g];
             let f = self.form(lower);
@@ -1012,7 +1047,7 @@ impl Guard {
             let speed_width = piece.speed(x2) - piece.speed(x1);
             let finest = speed_width <= FINEST * piece.speed(x2) || depth >= MAX_DEPTH;
             if verdicts.contains(&Verdict::Unknown) {
-                if finest || forms.iter().flatten().any(Form::noisy) {
+                if finest || forms.iter().flatten().any(Form::<C>::noisy) {
                     out.push(Part::Undecided(x1, x2));
                 } else {
                     // Split at the geometric middle of the speeds: the guards behave
@@ -1221,6 +1256,11 @@ struct Scratch {
     coef: Vec<Ball>,
     h: Vec<Ball>,
     rows: [Vec<Ball>; 2],
+}
+
+thread_local! {
+    /// The buffers [`Guard::cover`] and [`Guard::crossing`] hand back.
+    static SPARE: RefCell<Option<Scratch>> = const { RefCell::new(None) };
 }
 
 #[cfg(test)]
@@ -1476,7 +1516,7 @@ mod tests {
         // part without zero and one with the second. The parts' end coefficients are
         // the polynomial's values there.
         let f = |x: f64| (x + 0.5) * (x - 0.3) * (x - 3.0);
-        let whole = guard.form(&at(&f, 1e-13)).unwrap();
+        let whole = guard.form::<LARGE>(&at(&f, 1e-13)).unwrap();
         assert_eq!(guard.decide(&whole), Verdict::Unknown);
         let (left, right) = whole.split(0.35);
         assert_eq!(guard.decide(&left), Verdict::OneZero(-1));
@@ -1496,12 +1536,12 @@ mod tests {
         assert!(last.e > right.e && right.e > whole.e && last.e < 1e-11);
         // A coefficient that is not finite, or one that overflows when subdivided,
         // decides nothing (min and max would skip a NaN).
-        let nan = Form {
+        let nan = Form::<LARGE> {
             beta: Coefs::of(&[1.0, f64::NAN, 1.0, 1.0, 1.0, 1.0, 1.0]),
             e: 0.0,
         };
         assert_eq!(guard.decide(&nan), Verdict::Unknown);
-        let huge = Form {
+        let huge = Form::<LARGE> {
             beta: Coefs::of(&[1.7e308, -1.7e308, 1.7e308, 1.0, 1.0, 1.0, 1.0]),
             e: 0.0,
         };
@@ -1536,7 +1576,7 @@ mod tests {
             t.points.iter().map(|&x| Ball::new(f(x), 1e-14)).collect()
         };
         let (lo, up) = (at(&lower), at(&upper));
-        let alone = guard.form(&lo).unwrap();
+        let alone = guard.form::<LARGE>(&lo).unwrap();
         let both = guard.both_edges(alone, &lo, &up).unwrap();
         assert!(
             both.e > alone.e + 2e-9 && both.e < 1e-8,
@@ -1589,7 +1629,7 @@ mod tests {
         };
         let mut s = Scratch::default();
         let sampled = g.sample(&light, &mut s);
-        let shared = g.cover_forms::<2>(&light, &sampled, 1e-6, &mut s);
+        let shared = g.cover_forms::<2, LARGE>(&light, &sampled, 1e-6, &mut s);
         assert!(
             shared.iter().any(|p| matches!(p, Part::Undecided(..))),
             "{shared:?}"

@@ -385,6 +385,13 @@ struct Run<'a> {
     evaluations: usize,
 }
 
+impl Drop for Run<'_> {
+    /// The workspace handed back for the thread's next call.
+    fn drop(&mut self) {
+        std::mem::take(&mut self.work).give();
+    }
+}
+
 impl Run<'_> {
     fn matrix(&mut self, v: f64) -> Result<DMatrix<f64>> {
         self.evaluations += 1;
@@ -582,7 +589,7 @@ where
     let degrees = degrees.map(|(a, b)| (a.min(0), b.max(0)));
     let mut run = Run {
         state_at: &mut state_at,
-        work: Work::new(),
+        work: Work::take(),
         opts: *opts,
         evaluations: 0,
     };

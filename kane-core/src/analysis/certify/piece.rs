@@ -241,7 +241,7 @@ impl Piece {
         // The matrices and spectral scales at the nodes, then at the check speed.
         let mut scales = Vec::with_capacity(d + 1);
         let mut mats: Vec<DMatrix<f64>> = Vec::with_capacity(d + 1);
-        let mut scratch = berkowitz::Scratch::default();
+        let mut scratch = berkowitz::Scratch::take();
         let mut exact = true;
         for &xk in piece.x.iter().chain([&X_CHECK]) {
             let m = state_at(piece.speed(xk))?;
@@ -277,6 +277,7 @@ impl Piece {
             }
             mats.push(m);
         }
+        scratch.give();
         let scale = scales.iter().copied().fold(0.0, f64::max);
         piece.scale = if scale > 0.0 { scale } else { 1.0 };
         if !exact && let Some(out) = balls.as_deref_mut() {
