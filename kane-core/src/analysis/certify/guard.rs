@@ -359,6 +359,22 @@ fn hurwitz(a: &[Ball], h: &mut Vec<Ball>) -> Ball {
     determinant(h, k).unwrap_or(Ball::new(0.0, f64::INFINITY))
 }
 
+/// The centre of [`hurwitz`] of the coefficients' centres `a`: orders up to 3 by the
+/// same expansions in floating point, higher ones by the elimination on exact balls.
+fn hurwitz_centre(a: &[f64], h: &mut Vec<Ball>) -> f64 {
+    let m = a.len() - 1;
+    match m.saturating_sub(1) {
+        0 => 1.0,
+        1 => a[1],
+        2 => a[1] * a[2] - a[0] * a[3],
+        3 => a[1] * (a[2] * a[3] - a[1] * a[4]) - a[0] * (a[3] * a[3]),
+        _ => {
+            let balls: Vec<Ball> = a.iter().map(|&c| Ball::exact(c)).collect();
+            hurwitz(&balls, h).c
+        }
+    }
+}
+
 /// Coefficients of `Π (s - z_i)` (descending, real parts) into `out`.
 fn expand(roots: &[Complex<f64>], out: &mut Vec<Complex<f64>>) {
     out.clear();
@@ -647,15 +663,31 @@ impl Guard {
 
     /// The guard at `x` on the line `Re s = line` (normalised, inside the strip): the
     /// centre of `g0` (`kind` 0) or of `g1` (`kind` 1), from the lower edge's
-    /// coefficients shifted by `line - σ1`.
+    /// coefficients shifted by `line - σ1`; the shifted coefficients' centres are left
+    /// in `s.centres`. In floating point on the centres alone: the same operations, in
+    /// the same order, as the balls' centres (a ball's centre is its operands'
+    /// centres' result), without the radii nobody reads here.
     fn on_line(&self, piece: &Piece, x: f64, kind: usize, line: f64, s: &mut Scratch) -> f64 {
         piece.basis(x, &mut s.basis);
-        self.coefficients(&s.basis, 0, &mut s.coef);
-        shift(&mut s.coef, line - piece.strip.0);
+        let m1 = self.m + 1;
+        let out = &mut s.centres;
+        out.clear();
+        out.resize(m1, 0.0);
+        for (l, q) in s.basis.iter().zip(self.coef[0].chunks_exact(m1)) {
+            for (o, qj) in out.iter_mut().zip(q) {
+                *o += l * qj;
+            }
+        }
+        let sigma = line - piece.strip.0;
+        for i in 0..self.m {
+            for j in 1..=self.m - i {
+                out[j] += sigma * out[j - 1];
+            }
+        }
         if kind == 0 {
-            s.coef[self.m].c
+            out[self.m]
         } else {
-            hurwitz(&s.coef, &mut s.h).c
+            hurwitz_centre(out, &mut s.h)
         }
     }
 
@@ -686,6 +718,8 @@ impl Guard {
                 return Some(((lo, hi), 0.0));
             }
             self.on_line(piece, 0.5 * (lo + hi), kind, line, &mut s);
+            s.coef.clear();
+            s.coef.extend(s.centres.iter().map(|&c| Ball::exact(c)));
             let w2 = pair_frequency(&s.coef, &mut s.rows)?;
             Some(((lo, hi), w2.sqrt()))
         })();
@@ -959,16 +993,18 @@ impl Guard {
 
     /// [`Guard::cover`] in the buffers `s`.
     fn cover_in(&self, piece: &Piece, bracket_rel: f64, s: &mut Scratch) -> Vec<Part> {
-        // One evaluation first: a guard too noisy at the piece's middle is noisy on
-        // most of it.
-        if self
-            .values(piece, 0.0, s)
+        // One evaluation first: a guard too noisy at the piece's middle (the middle
+        // point, nearest zero) is noisy on most of it.
+        let points = &self.tables.points;
+        let middle = points.len() / 2;
+        let first = self.values(piece, points[middle], s);
+        if first
             .iter()
             .any(|b| !(b.r.is_finite() && b.r <= NOISY * b.c.abs()))
         {
             return vec![Part::Undecided(-1.0, 1.0)];
         }
-        let sampled = self.sample(piece, s);
+        let sampled = self.sample(piece, (middle, first), s);
         let small = self.n < SMALL;
         let shared = if small {
             self.cover_forms::<2, SMALL>(piece, &sampled, bracket_rel, s)
@@ -985,13 +1021,18 @@ impl Guard {
         }
     }
 
-    /// The four guards at the Chebyshev points of degree `N`.
-    fn sample(&self, piece: &Piece, s: &mut Scratch) -> Sampled {
+    /// The four guards at the Chebyshev points of degree `N`, those at point `known.0`
+    /// given (`known.1`).
+    fn sample(&self, piece: &Piece, known: (usize, [Ball; 4]), s: &mut Scratch) -> Sampled {
         let mut sampled = Sampled {
             vals: std::array::from_fn(|_| Vec::with_capacity(self.n + 1)),
         };
-        for &t in &self.tables.points {
-            let g = self.values(piece, t, s);
+        for (i, &t) in self.tables.points.iter().enumerate() {
+            let g = if i == known.0 {
+                known.1
+            } else {
+                self.values(piece, t, s)
+            };
             for (v, gi) in sampled.vals.iter_mut().zip(g) {
                 v.push(gi);
             }
@@ -1254,6 +1295,8 @@ fn merge_brackets(piece: &Piece, parts: Vec<Part>, bracket_rel: f64) -> Vec<Part
 struct Scratch {
     basis: Vec<f64>,
     coef: Vec<Ball>,
+    /// Coefficients' centres ([`Guard::on_line`]).
+    centres: Vec<f64>,
     h: Vec<Ball>,
     rows: [Vec<Ball>; 2],
 }
@@ -1628,7 +1671,8 @@ mod tests {
             panic!("guard");
         };
         let mut s = Scratch::default();
-        let sampled = g.sample(&light, &mut s);
+        let at = g.values(&light, g.tables.points[0], &mut s);
+        let sampled = g.sample(&light, (0, at), &mut s);
         let shared = g.cover_forms::<2, LARGE>(&light, &sampled, 1e-6, &mut s);
         assert!(
             shared.iter().any(|p| matches!(p, Part::Undecided(..))),
