@@ -134,3 +134,23 @@ fn a_model_unstable_throughout_has_no_critical_speed() {
         Err(AnalysisError::NoCrossing { .. })
     ));
 }
+
+#[test]
+fn buffers_kept_between_calls_change_nothing() {
+    // The analysis hands its buffers back per thread for the next call
+    // (`analysis/spare.rs`). Calls on one thread that alternate models of 4, 12 and
+    // 4 states again (the buffers resized each time) give exactly what each gives on
+    // a thread of its own, which starts with none.
+    let fresh = |f: fn() -> kane::core::analysis::Stability| std::thread::spawn(f).join().unwrap();
+    let wheelset = || Wheelset::paper().stability(1.0, 300.0).unwrap();
+    let bogie = || Bogie::paper().stability(LO, HI).unwrap();
+    let wagon = || Wagon::freight().stability(1.0, 30.0).unwrap();
+    let alone = [fresh(wheelset), fresh(bogie), fresh(wagon)];
+    for _ in 0..2 {
+        let here = [wheelset(), bogie(), wagon()];
+        for (a, b) in alone.iter().zip(&here) {
+            assert_eq!(a, b);
+            assert!(!a.changes.is_empty() && a.certified());
+        }
+    }
+}
