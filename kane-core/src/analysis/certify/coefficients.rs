@@ -6,7 +6,12 @@
 //! `T_km` at its centre, `q(s, xc + t) = Σ_m t^m A_m(s)` with `A_m(s) = Σ_j C_jm s^j`,
 //! `C_jm = Σ_k T_km W_k P_kj`, exactly. Every `A_m` is evaluated at a root (their
 //! coefficients' moduli would lose the cancellation of a root among others of its
-//! size). The error bound `E(|s|) = Σ_j E_j |s|^j` carries the eigenvalues'
+//! size). For an approximation following its root's drift, `z + t ζ`, the expansion
+//! `q(z + t ζ, xc + t) = Σ_k T_k t^k` is taken exactly up to order [`EXACT`] (`T_k =
+//! Σ_{m+j=k} A_m^(j)(z) ζ^j / j!`, the derivatives at the root) and bounded beyond by
+//! the majorant `Σ_m h^m |A_m|(|z| + h |ζ|)` less its own terms up to that order: the
+//! majorant of one order alone is some `10^4` times the term on the paper's bogie.
+//! The error bound `E(|s|) = Σ_j E_j |s|^j` carries the eigenvalues'
 //! allowance (the coefficients of `Π (s + |ν| + ε) - Π (s + |ν|)`, formed without
 //! cancellation) and every rounding (`ulps` times the majorant `Π (s + |ν| + ε)`),
 //! each node's weighted by `L_k W_k >= |ℓ_k(x)| W_k`, and the Taylor coefficients'
@@ -169,7 +174,7 @@ impl Rows {
         let d = self.d;
         let h = self.hm.get(1).copied().unwrap_or(0.0);
         let r = modulus(z) * (1.0 + 4.0 * f64::EPSILON);
-        let (a0, a0d, a0dd) = horner2(self.row(0), z);
+        let [a0, a0d, ..] = taylor(self.row(0), z, 1);
         let a0 = modulus(a0);
         let mut drift = 0.0;
         let mut a = [Complex::new(0.0, 0.0); 3];
@@ -192,34 +197,83 @@ impl Rows {
                 moving: None,
             };
         }
-        // The second-order terms exactly, the rest by the coefficients' moduli (the
-        // whole majorant less its terms up to second order in `h`; its rounding at the
-        // majorant's size).
+        // The terms up to order `EXACT` in `h` exactly, the rest by the coefficients'
+        // moduli (the whole majorant less its terms up to that order; its rounding at
+        // the majorant's size). Each order's majorant alone is some 10^4 times the
+        // term on the paper's bogie (the cancellation at a root): with the first two
+        // orders exact, the third's majorant was most of the bound.
         let za = modulus(zeta);
         let rz = r + h * za * (1.0 + 4.0 * f64::EPSILON);
-        let (_, a1d, _) = horner2(self.row(1), z);
-        let n1 = a[1] + zeta * a0d;
-        let n2 = a[2] + zeta * a1d + zeta * zeta * a0dd;
         let whole = (0..d)
             .rev()
             .fold(0.0, |acc, m| acc * h + horner_real(self.row_abs(m), rz));
-        let (m0, m0d, m0dd) = horner2_real(self.row_abs(0), r);
-        let (m1, m1d, _) = horner2_real(self.row_abs(1), r);
-        let m2 = if d > 2 {
-            horner_real(self.row_abs(2), r)
+        // `T_k = Σ_{m+j=k} A_m^(j)(z) / j! ζ^j` and the majorant's `M_k` likewise.
+        let zero = Complex::new(0.0, 0.0);
+        let mut t = [zero; EXACT + 1];
+        let mut big = [0.0; EXACT + 1];
+        for m in 0..d.min(EXACT + 1) {
+            let top = EXACT - m;
+            let exact = taylor(self.row(m), z, top);
+            let bound = taylor_real(self.row_abs(m), r, top);
+            let (mut zj, mut aj) = (Complex::new(1.0, 0.0), 1.0);
+            for j in 0..=top {
+                t[m + j] += exact[j] * zj;
+                big[m + j] += bound[j] * aj;
+                zj *= zeta;
+                aj *= za;
+            }
+        }
+        let (mut terms, mut low, mut hk) = (0.0, 0.0, 1.0);
+        for (k, (tk, mk)) in t.iter().zip(&big).enumerate() {
+            if k > 0 {
+                terms += hk * modulus(*tk);
+            }
+            low += hk * mk;
+            hk *= h;
+        }
+        let rest = (whole - low).max(0.0) + 8.0 * f64::EPSILON * (self.n1 + d + 4) as f64 * whole;
+        let moving = if terms.is_finite() {
+            (a0 + terms + rest + horner_real(&self.err, rz)) * (1.0 + ulps)
         } else {
-            0.0
+            f64::INFINITY
         };
-        let low = m0 + h * (m1 + za * m0d) + h * h * (m2 + za * m1d + za * za * m0dd);
-        let third = (whole - low).max(0.0) + 8.0 * f64::EPSILON * (self.n1 + d + 4) as f64 * whole;
-        let moving =
-            (a0 + h * modulus(n1) + h * h * modulus(n2) + third + horner_real(&self.err, rz))
-                * (1.0 + ulps);
         Bounds {
             fixed,
             moving: Some((moving, zeta)),
         }
     }
+}
+
+/// The orders in the half-width to which [`Rows::bound`] follows a moving root's
+/// expansion exactly. Measured on the paper's bogie: 246 inclusion tests with 2,
+/// 182 with 3, 160 with 4, 173 with 5; 3 is as fast as 4 (each order costs a
+/// Horner recurrence per row) and has the fewest operations.
+pub(super) const EXACT: usize = 3;
+
+/// `p^(k)(z) / k!` for `k <= top` (at most [`EXACT`]) of the polynomial with
+/// ascending coefficients `c` (zero for none), by Horner's rule carried to the
+/// derivatives.
+fn taylor(c: &[f64], z: Complex<f64>, top: usize) -> [Complex<f64>; EXACT + 1] {
+    let mut t = [Complex::new(0.0, 0.0); EXACT + 1];
+    for &cj in c.iter().rev() {
+        for k in (1..=top).rev() {
+            t[k] = t[k] * z + t[k - 1];
+        }
+        t[0] = t[0] * z + cj;
+    }
+    t
+}
+
+/// [`taylor`] on the real line.
+fn taylor_real(c: &[f64], r: f64, top: usize) -> [f64; EXACT + 1] {
+    let mut t = [0.0; EXACT + 1];
+    for &cj in c.iter().rev() {
+        for k in (1..=top).rev() {
+            t[k] = t[k] * r + t[k - 1];
+        }
+        t[0] = t[0] * r + cj;
+    }
+    t
 }
 
 /// `Σ_j c_j z^j` (ascending coefficients) by Horner's rule.
@@ -234,37 +288,30 @@ fn horner_real(c: &[f64], r: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &cj| acc * r + cj)
 }
 
-/// `(p(z), p'(z), p''(z) / 2)` for ascending coefficients, by Horner's rule.
-fn horner2(c: &[f64], z: Complex<f64>) -> (Complex<f64>, Complex<f64>, Complex<f64>) {
-    let zero = Complex::new(0.0, 0.0);
-    c.iter().rev().fold((zero, zero, zero), |(p, p1, p2), &cj| {
-        (p * z + cj, p1 * z + p, p2 * z + p1)
-    })
-}
-
-/// [`horner2`] on the real line.
-fn horner2_real(c: &[f64], r: f64) -> (f64, f64, f64) {
-    c.iter().rev().fold((0.0, 0.0, 0.0), |(p, p1, p2), &cj| {
-        (p * r + cj, p1 * r + p, p2 * r + p1)
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn horner_gives_the_value_and_derivatives() {
-        // p(s) = 2 - 3 s + s^3: p(z), 3 z^2 - 3, 3 z.
+    fn taylor_gives_the_value_and_derivatives() {
+        // p(s) = 2 - 3 s + s^3: p(z), 3 z^2 - 3, 3 z, 1 (each over k!).
         let c = [2.0, -3.0, 0.0, 1.0];
         let z = Complex::new(0.7, -1.3);
-        let (p, p1, p2) = horner2(&c, z);
+        let t = taylor(&c, z, 3);
         let close = |a: Complex<f64>, b: Complex<f64>| (a - b).norm() <= 1e-14 * (1.0 + b.norm());
-        assert!(close(p, z * z * z - z * 3.0 + 2.0));
-        assert!(close(p1, z * z * 3.0 - 3.0));
-        assert!(close(p2, z * 3.0));
-        let (q, q1, q2) = horner2_real(&[1.0, 2.0, 3.0], 0.5);
-        assert!((q - 2.75).abs() < 1e-15 && (q1 - 5.0).abs() < 1e-15 && (q2 - 3.0).abs() < 1e-15);
-        assert_eq!(horner_real(&[1.0, 2.0, 3.0], 0.5), q);
+        assert!(close(t[0], z * z * z - z * 3.0 + 2.0));
+        assert!(close(t[1], z * z * 3.0 - 3.0));
+        assert!(close(t[2], z * 3.0));
+        assert!(close(t[3], Complex::new(1.0, 0.0)));
+        // Orders above `top` are left at zero.
+        let low = taylor(&c, z, 1);
+        assert_eq!((low[0], low[1]), (t[0], t[1]));
+        assert_eq!(low[2], Complex::new(0.0, 0.0));
+        let q = taylor_real(&[1.0, 2.0, 3.0], 0.5, 2);
+        assert!(
+            (q[0] - 2.75).abs() < 1e-15 && (q[1] - 5.0).abs() < 1e-15 && (q[2] - 3.0).abs() < 1e-15
+        );
+        assert_eq!(horner_real(&[1.0, 2.0, 3.0], 0.5), q[0]);
+        assert_eq!(horner(&c, z), t[0]);
     }
 }
