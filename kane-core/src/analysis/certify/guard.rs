@@ -46,6 +46,7 @@ use crate::analysis::illinois::illinois;
 use crate::analysis::spare;
 use nalgebra::{Complex, DMatrix};
 use std::cell::RefCell;
+use std::ops::{Add, Mul, Sub};
 use std::rc::Rc;
 
 /// What the guard made of a part of the piece (normalised coordinates).
@@ -336,15 +337,11 @@ fn bernstein(n: usize, k: usize, u: f64) -> f64 {
 /// and a third of the elimination's work): `a1`, `a1 a2 - a0 a3` and
 /// `a1 (a2 a3 - a1 a4) - a0 a3²`.
 fn hurwitz(a: &[Ball], h: &mut Vec<Ball>) -> Ball {
-    let m = a.len() - 1;
-    let k = m.saturating_sub(1);
-    match k {
-        0 => return Ball::exact(1.0),
-        1 => return a[1],
-        2 => return a[1] * a[2] - a[0] * a[3],
-        3 => return a[1] * (a[2] * a[3] - a[1] * a[4]) - a[0] * (a[3] * a[3]),
-        _ => {}
+    if let Some(low) = hurwitz_expansion(a, Ball::exact(1.0)) {
+        return low;
     }
+    let m = a.len() - 1;
+    let k = m - 1;
     h.clear();
     for i in 0..k {
         for j in 0..k {
@@ -359,20 +356,30 @@ fn hurwitz(a: &[Ball], h: &mut Vec<Ball>) -> Ball {
     determinant(h, k).unwrap_or(Ball::new(0.0, f64::INFINITY))
 }
 
-/// The centre of [`hurwitz`] of the coefficients' centres `a`: orders up to 3 by the
-/// same expansions in floating point, higher ones by the elimination on exact balls.
-fn hurwitz_centre(a: &[f64], h: &mut Vec<Ball>) -> f64 {
-    let m = a.len() - 1;
-    match m.saturating_sub(1) {
-        0 => 1.0,
-        1 => a[1],
-        2 => a[1] * a[2] - a[0] * a[3],
-        3 => a[1] * (a[2] * a[3] - a[1] * a[4]) - a[0] * (a[3] * a[3]),
-        _ => {
-            let balls: Vec<Ball> = a.iter().map(|&c| Ball::exact(c)).collect();
-            hurwitz(&balls, h).c
-        }
+/// The Hurwitz determinant of order `m - 1 <= 3` of the coefficients `a` by its
+/// division-free expansion (`one` the arithmetic's unit, for order 0); `None` above
+/// order 3. In balls or in floating point: a ball's centre is the floating-point
+/// result on its operands' centres, so both give the same centre.
+fn hurwitz_expansion<T>(a: &[T], one: T) -> Option<T>
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T>,
+{
+    match (a.len() - 1).saturating_sub(1) {
+        0 => Some(one),
+        1 => Some(a[1]),
+        2 => Some(a[1] * a[2] - a[0] * a[3]),
+        3 => Some(a[1] * (a[2] * a[3] - a[1] * a[4]) - a[0] * (a[3] * a[3])),
+        _ => None,
     }
+}
+
+/// The centre of [`hurwitz`] of the coefficients' centres `a`: orders up to 3 by the
+/// same expansion in floating point, higher ones by the elimination on exact balls.
+fn hurwitz_centre(a: &[f64], h: &mut Vec<Ball>) -> f64 {
+    hurwitz_expansion(a, 1.0).unwrap_or_else(|| {
+        let balls: Vec<Ball> = a.iter().map(|&c| Ball::exact(c)).collect();
+        hurwitz(&balls, h).c
+    })
 }
 
 /// Coefficients of `Π (s - z_i)` (descending, real parts) into `out`.
@@ -434,10 +441,12 @@ fn buffers(m: usize, d: usize) -> ([Vec<f64>; 2], [Vec<f64>; 2]) {
 }
 
 /// `P(s) = Q(s + σ)` in place (descending coefficients), by repeated synthetic
-/// division.
-fn shift(b: &mut [Ball], sigma: f64) {
+/// division: in balls, or in floating point on their centres (the same centres).
+fn shift<T>(b: &mut [T], sigma: T)
+where
+    T: Copy + Add<Output = T> + Mul<Output = T>,
+{
     let m = b.len() - 1;
-    let sigma = Ball::exact(sigma);
     for i in 0..m {
         for j in 1..=m - i {
             b[j] = b[j] + sigma * b[j - 1];
@@ -505,7 +514,7 @@ impl Guard {
             for (node, &w) in piece.coefficients.iter().zip(&piece.w) {
                 b.clear();
                 b.extend_from_slice(node);
-                shift(&mut b, sigma);
+                shift(&mut b, Ball::exact(sigma));
                 for bj in &b {
                     let c = bj.c * w;
                     coef[e].push(c);
@@ -678,12 +687,7 @@ impl Guard {
                 *o += l * qj;
             }
         }
-        let sigma = line - piece.strip.0;
-        for i in 0..self.m {
-            for j in 1..=self.m - i {
-                out[j] += sigma * out[j - 1];
-            }
-        }
+        shift(out, line - piece.strip.0);
         if kind == 0 {
             out[self.m]
         } else {
@@ -1380,7 +1384,7 @@ mod tests {
         let mut c = Vec::new();
         expand(&z, &mut c);
         let mut b: Vec<Ball> = c.iter().map(|q| Ball::exact(q.re)).collect();
-        shift(&mut b, sigma);
+        shift(&mut b, Ball::exact(sigma));
         let moved: Vec<Complex<f64>> = z.iter().map(|r| r - sigma).collect();
         expand(&moved, &mut c);
         for (got, want) in b.iter().zip(&c) {
